@@ -1,0 +1,1 @@
+"""Analysis: solitary-wave theory and the metrics that compare runs with it and with data."""

@@ -1,0 +1,45 @@
+"""Solitary-wave theory on still-water depth h with crest height H (eps = H/h).
+
+First order (Boussinesq; seed Eq. 14):  eta = H sech^2(k (x - c t)),
+    k = sqrt(3H / (4 h^3)),  c = sqrt(g (h + H)).
+Third order (Grimshaw 1971, as written by Fenton 1972), s = sech(a X / h), q = tanh(a X / h):
+    eta / h = eps s^2 - 3/4 eps^2 s^2 q^2 + eps^3 (5/8 s^2 q^2 - 101/80 s^4 q^2),
+    a = sqrt(3 eps / 4) (1 - 5/8 eps + 71/128 eps^2),
+    c / sqrt(g h) = 1 + eps/2 - 3/20 eps^2 + 3/56 eps^3.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def first_order_k(height: float, depth: float) -> float:
+    return math.sqrt(3.0 * height / (4.0 * depth**3))
+
+
+def first_order_celerity(height: float, depth: float, gravity: float = 9.81) -> float:
+    return math.sqrt(gravity * (depth + height))
+
+
+def first_order(xi: np.ndarray, height: float, depth: float) -> np.ndarray:
+    """eta at distance xi = x - c t from the crest (m)."""
+    k = first_order_k(height, depth)
+    return height / np.cosh(k * np.asarray(xi)) ** 2
+
+
+def grimshaw_celerity(height: float, depth: float, gravity: float = 9.81) -> float:
+    e = height / depth
+    return math.sqrt(gravity * depth) * (1.0 + e / 2 - 3.0 / 20 * e**2 + 3.0 / 56 * e**3)
+
+
+def grimshaw(xi: np.ndarray, height: float, depth: float) -> np.ndarray:
+    """Third-order eta at distance xi from the crest (m)."""
+    e = height / depth
+    a = math.sqrt(0.75 * e) * (1.0 - 5.0 / 8 * e + 71.0 / 128 * e**2)
+    arg = a * np.asarray(xi) / depth
+    s2 = 1.0 / np.cosh(arg) ** 2
+    q2 = np.tanh(arg) ** 2
+    return depth * (e * s2 - 0.75 * e**2 * s2 * q2
+                    + e**3 * (5.0 / 8 * s2 * q2 - 101.0 / 80 * s2 * s2 * q2))

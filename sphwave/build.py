@@ -1,0 +1,54 @@
+"""From a validated Scene to a ready Solver: geometry, kernel, EOS and the named effects."""
+
+from __future__ import annotations
+
+import math
+
+from sphwave.geometry import build_flume
+from sphwave.kernels import make_kernel
+from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.eos import TaitEOS
+from sphwave.physics.filters import MLSFilter, ShepardFilter
+from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
+from sphwave.physics.xsph import XSPH
+from sphwave.scene import Scene
+from sphwave.solver import Effects, Solver
+from sphwave.wavemaker import GoringPiston
+
+
+def sound_speed(scene: Scene) -> float:
+    """c0 = coefsound * sqrt(g * depth)."""
+    return scene.fluid.coefsound * math.sqrt(scene.fluid.gravity * scene.domain.depth)
+
+
+def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
+    """Only the effects the scene names are built; the others stay None."""
+    ph = scene.physics
+    visc = ph.viscosity
+    laminar = LaminarViscosity(scene.fluid.nu) if "laminar" in visc else None
+    artificial = MonaghanArtificialViscosity(ph.alpha, c0, h) if "artificial" in visc else None
+    diffusion = MolteniColagrossi(ph.delta, h, c0) if ph.density_diffusion == "molteni" else None
+    xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
+    filters = {"mls": MLSFilter, "shepard": ShepardFilter}
+    dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
+    return Effects(laminar, artificial, diffusion, xsph, dfilter)
+
+
+def build_solver(scene: Scene) -> Solver:
+    d, res, fl = scene.domain, scene.resolution, scene.fluid
+    h = res.coefh * res.dp
+    c0 = sound_speed(scene)
+    eos = TaitEOS(fl.rho0, c0, fl.gamma)
+    plate = None
+    if scene.plate is not None:
+        pl = scene.plate
+        plate = (pl.start, pl.length, pl.z_bottom(d.depth), pl.z_top(d.depth))
+    particles, flume = build_flume(d.length, d.height, d.depth, res.dp, res.coefh, eos,
+                                   fl.gravity, plate)
+    effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
+    piston = None
+    if scene.wavemaker is not None:
+        wm = scene.wavemaker
+        piston = GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
+    return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, fl.gravity,
+                  effects, scene.time.cfl, piston)

@@ -1,0 +1,129 @@
+"""Scheduled callbacks: in-run gauges, diagnostics, progress and the instability watchdog."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+from sphwave.io.timeseries import TimeSeriesFile
+from sphwave.particles import FLUID
+from sphwave.probes import Interpolator
+
+
+def interpolator(solver) -> Interpolator:
+    p = solver.particles
+    return Interpolator(p.pos, p.rho, p.mass, p.kind, solver.kernel, solver.flume.plate,
+                        solver.flume.plate_box)
+
+
+class GaugeSampler:
+    """Free-surface elevation eta = z_surface - h at each gauge x -> /gauges/{time,eta}."""
+
+    def __init__(self, x: tuple[float, ...], series: TimeSeriesFile, schedule) -> None:
+        self.x = tuple(x)
+        self.series = series
+        self.schedule = schedule
+        series.set_static("gauges/x", np.array(self.x), "m")
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        interp = interpolator(s)
+        eta = [interp.free_surface(x) - s.flume.depth for x in self.x]
+        self.series.append("gauges", {"time": s.t, "eta": np.array(eta)},
+                           {"time": "s", "eta": "m"})
+
+
+class Diagnostics:
+    """Mass, energies, dt, max speed, density range and escaped particles -> /diagnostics."""
+
+    UNITS = {"time": "s", "dt": "s", "mass": "kg/m", "kinetic_energy": "J/m",
+             "potential_energy": "J/m", "max_speed": "m/s", "rho_min": "kg/m^3",
+             "rho_max": "kg/m^3", "outside": "1"}
+
+    def __init__(self, series: TimeSeriesFile, schedule) -> None:
+        self.series = series
+        self.schedule = schedule
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        p = s.particles
+        f = p.kind == FLUID
+        m, v, rho = p.mass[f], p.vel[f], p.rho[f]
+        speed2 = (v * v).sum(axis=1)
+        row = {
+            "time": s.t, "dt": s.dt, "mass": m.sum(),
+            "kinetic_energy": 0.5 * (m * speed2).sum(),
+            "potential_energy": (m * s.gravity * p.pos[f, 1]).sum(),
+            "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
+            "outside": float(s.flume.outside(p.pos[f], s.piston_x()).sum()),
+        }
+        self.series.append("diagnostics", row, self.UNITS)
+
+
+class Progress:
+    """One status line: simulated time, steps, particle-steps/s and the ETA."""
+
+    def __init__(self, schedule, stream=None) -> None:
+        self.schedule = schedule
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+        self.start_steps = 0
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        wall = time.perf_counter() - self.start
+        if s.steps == 0:
+            self.start = time.perf_counter()
+            return
+        rate = (s.steps - self.start_steps) * s.particles.n / max(wall, 1e-9)
+        frac = s.t / sim.stop_time
+        eta = wall * (1.0 - frac) / frac if frac > 0 else math.inf
+        bar = "#" * int(30 * frac)
+        line = (f"[{bar:<30}] t = {s.t:8.4f}/{sim.stop_time:g} s  step {s.steps:7d}  "
+                f"dt {s.dt:.2e} s  {rate / 1e6:5.2f} M particle-steps/s  ETA {_hms(eta)}")
+        tty = getattr(self.stream, "isatty", lambda: False)()
+        self.stream.write(("\r" + line) if tty else (line + "\n"))
+        self.stream.flush()
+
+    def close(self, sim) -> None:
+        self(sim)
+        if getattr(self.stream, "isatty", lambda: False)():
+            self.stream.write("\n")
+
+
+def _hms(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "--:--"
+    m, s = divmod(int(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h:d}:{m:02d}:{s:02d}"
+
+
+class InstabilityError(RuntimeError):
+    """The run went bad; the message says where and when."""
+
+
+class FiniteCheck:
+    """Stops the run when a position, velocity or density is NaN/Inf, or dt collapses."""
+
+    def __init__(self, schedule, dt_min: float) -> None:
+        self.schedule = schedule
+        self.dt_min = dt_min
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        p = s.particles
+        bad = ~(np.isfinite(p.pos).all(axis=1) & np.isfinite(p.vel).all(axis=1)
+                & np.isfinite(p.rho))
+        if bad.any():
+            ids = p.pid[bad][:5]
+            raise InstabilityError(
+                f"non-finite state at step {s.steps}, t = {s.t:.6g} s: {int(bad.sum())} "
+                f"particles, e.g. ids {ids.tolist()}")
+        if s.steps > 0 and s.dt < self.dt_min:
+            raise InstabilityError(
+                f"time step collapsed to {s.dt:.3g} s (< time.dt_min = {self.dt_min:g}) at step "
+                f"{s.steps}, t = {s.t:.6g} s")

@@ -1,0 +1,66 @@
+"""Symplectic (position-Verlet) time stepping, seed Eqs. (11)-(12), and the time-step rule.
+
+With rates f^n = (a, drho/dt, XSPH correction) evaluated at step n:
+    predictor:  r^{n+1/2} = r^n + dt/2 (v^n + xsph^n),  v^{n+1/2} = v^n + dt/2 a^n,
+                rho^{n+1/2} = rho^n + dt/2 drho^n
+    corrector (rates at n+1/2):
+                v^{n+1} = v^n + dt a^{n+1/2},  r^{n+1} = r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2}),
+                rho^{n+1} = rho^n + dt drho^{n+1/2}
+Second order in dt for positions, velocities and densities. Boundary particles take only the
+density updates, clamped at rho0 from below so that walls never attract the fluid.
+
+Time step (Monaghan & Kos 1999): dt = cfl * min(min_a sqrt(h/|a_a|), min_a h/(c0 + s_a)),
+s_a = max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from sphwave.particles import FLUID
+
+
+@njit(cache=True, parallel=True)
+def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
+    """Keep v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
+    half = 0.5 * dt
+    for i in prange(rho.shape[0]):
+        rho_n[i] = rho[i]
+        rho[i] += half * drho[i]
+        if kind[i] == FLUID:
+            for d in range(2):
+                vel_n[i, d] = vel[i, d]
+                pos[i, d] += half * (vel[i, d] + xsph[i, d])
+                vel[i, d] += half * acc[i, d]
+        elif rho[i] < rho0:
+            rho[i] = rho0
+
+
+@njit(cache=True, parallel=True)
+def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
+    """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2."""
+    half = 0.5 * dt
+    for i in prange(rho.shape[0]):
+        rho[i] = rho_n[i] + dt * drho[i]
+        if kind[i] == FLUID:
+            for d in range(2):
+                vel[i, d] = vel_n[i, d] + dt * acc[i, d]
+                pos[i, d] += half * (vel[i, d] + xsph[i, d])
+        elif rho[i] < rho0:
+            rho[i] = rho0
+
+
+@njit(cache=True, parallel=True)
+def stable_dt(acc, visc_rate, kind, h, c0, cfl):
+    """Monaghan & Kos (1999) time step over all particles (force term over fluid only)."""
+    n = acc.shape[0]
+    dt_f = np.full(n, np.inf)
+    dt_c = np.empty(n)
+    for i in prange(n):
+        if kind[i] == FLUID:
+            a = np.sqrt(acc[i, 0] ** 2 + acc[i, 1] ** 2)
+            if a > 0.0:
+                dt_f[i] = np.sqrt(h / a)
+        dt_c[i] = h / (c0 + visc_rate[i])
+    return cfl * min(dt_f.min(), dt_c.min())

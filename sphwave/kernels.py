@@ -1,0 +1,74 @@
+"""SPH smoothing kernels in 2D: value W(r, h) and radial derivative dW/dr.
+
+Both kernels have compact support 2h and are written as W = alpha_D f(q), q = r / h.
+
+- Cubic spline (Monaghan & Lattanzio 1985; seed Eq. 6), alpha_D = 10 / (7 pi h^2):
+  f = 1 - 3/2 q^2 + 3/4 q^3 (q < 1), 1/4 (2 - q)^3 (1 <= q < 2).
+- Wendland C2 (Wendland 1995), alpha_D = 7 / (4 pi h^2):
+  f = (1 - q/2)^4 (2q + 1) (q < 2).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from numba import njit
+
+CUBIC = 0
+WENDLAND = 1
+KERNEL_IDS = {"cubic": CUBIC, "wendland": WENDLAND}
+
+
+class Kernel(NamedTuple):
+    """Kernel choice and its constants, passed by value into the Numba loops."""
+
+    kind: int
+    h: float
+    alpha: float  # alpha_D, normalisation in 2D
+
+    @property
+    def support(self) -> float:
+        return 2.0 * self.h
+
+
+def make_kernel(name: str, h: float) -> Kernel:
+    """The kernel `name` ("cubic" or "wendland") with smoothing length h (2D)."""
+    if name not in KERNEL_IDS:
+        raise ValueError(f"kernel: unknown kernel {name!r}; allowed: {sorted(KERNEL_IDS)}")
+    if name == "cubic":
+        return Kernel(CUBIC, h, 10.0 / (7.0 * math.pi * h * h))
+    return Kernel(WENDLAND, h, 7.0 / (4.0 * math.pi * h * h))
+
+
+@njit(cache=True, inline="always")
+def kernel_w(kern: Kernel, r: float) -> float:
+    """W(r, h)."""
+    q = r / kern.h
+    if q >= 2.0:
+        return 0.0
+    if kern.kind == CUBIC:
+        if q < 1.0:
+            return kern.alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+        t = 2.0 - q
+        return kern.alpha * 0.25 * t * t * t
+    t = 1.0 - 0.5 * q
+    return kern.alpha * t * t * t * t * (2.0 * q + 1.0)
+
+
+@njit(cache=True, inline="always")
+def kernel_dwdr_over_r(kern: Kernel, r: float) -> float:
+    """(dW/dr) / r, so that grad_a W_ab = (r_a - r_b) * this. Finite as r -> 0."""
+    q = r / kern.h
+    if q >= 2.0:
+        return 0.0
+    h2 = kern.h * kern.h
+    if kern.kind == CUBIC:
+        if q < 1.0:
+            # d/dq f = -3q + 9/4 q^2  ->  /(q h^2)
+            return kern.alpha * (-3.0 + 2.25 * q) / h2
+        t = 2.0 - q
+        return -kern.alpha * 0.75 * t * t / (q * h2)
+    # d/dq f = -5 q (1 - q/2)^3
+    t = 1.0 - 0.5 * q
+    return -kern.alpha * 5.0 * t * t * t / h2

@@ -1,0 +1,33 @@
+"""Tait equation of state (Batchelor 1967; Monaghan 1994), seed Sec. 2:
+
+    p = B [(rho / rho0)^gamma - 1],   B = c0^2 rho0 / gamma,   c0 = coefsound sqrt(g depth).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, prange
+
+
+class TaitEOS(NamedTuple):
+    rho0: float
+    c0: float
+    gamma: float
+
+    @property
+    def b(self) -> float:
+        return self.c0 * self.c0 * self.rho0 / self.gamma
+
+    def density_at_pressure(self, p: np.ndarray | float) -> np.ndarray | float:
+        """Inverse of the EOS: the density that gives pressure p (hydrostatic set-up)."""
+        return self.rho0 * (1.0 + np.asarray(p) / self.b) ** (1.0 / self.gamma)
+
+
+@njit(cache=True, parallel=True)
+def tait_pressure(eos: TaitEOS, rho: np.ndarray, out: np.ndarray) -> None:
+    b = eos.c0 * eos.c0 * eos.rho0 / eos.gamma
+    inv = 1.0 / eos.rho0
+    for i in prange(rho.shape[0]):
+        out[i] = b * ((rho[i] * inv) ** eos.gamma - 1.0)

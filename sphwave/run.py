@@ -1,0 +1,41 @@
+"""Run a scene: build the solver, attach the standard writers and callbacks, write outputs.
+
+outputs/<name>/: scene.resolved.toml, particles_NNNNNN.vtu + particles.pvd, timeseries.h5.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from sphwave.build import build_solver
+from sphwave.callbacks import Diagnostics, FiniteCheck, GaugeSampler, Progress
+from sphwave.io.timeseries import TimeSeriesFile
+from sphwave.scene import Scene, write_resolved
+from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
+from sphwave.simulation import Simulation
+from sphwave.writers import TimeSeriesWriter, VTUSeries
+
+
+def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = None,
+                    progress: bool = True) -> Simulation:
+    """A Simulation of `scene` writing into `outdir` (created; the resolved scene first)."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    write_resolved(scene, outdir / "scene.resolved.toml")
+    solver = build_solver(scene)
+    sim = Simulation(solver, scene.time.end, max_steps)
+    series = TimeSeriesFile(outdir / "timeseries.h5")
+    series.attrs.update({"scene": scene.name, "dp": scene.resolution.dp,
+                         "smoothing_length": solver.kernel.h, "depth": scene.domain.depth})
+    sample = TimeInterval(scene.gauges.interval if scene.gauges else 0.01)
+    sim.callbacks["finite"] = FiniteCheck(IterationInterval(10), scene.time.dt_min)
+    sim.callbacks["diagnostics"] = Diagnostics(series, replace(sample))
+    if scene.gauges is not None:
+        sim.callbacks["gauges"] = GaugeSampler(scene.gauges.x, series, replace(sample))
+    if progress:
+        sim.callbacks["progress"] = Progress(WallTimeInterval(1.0))
+    if scene.output.vtu:
+        sim.writers["vtu"] = VTUSeries(outdir, TimeInterval(scene.output.interval))
+    sim.writers["timeseries"] = TimeSeriesWriter(series, TimeInterval(scene.output.interval))
+    return sim

@@ -1,0 +1,445 @@
+"""Scene files: TOML -> validated, frozen dataclasses (and back).
+
+Each dataclass field carries its own parser/validator in ``field.metadata``,
+so the dataclasses below *are* the schema: defaults, types and allowed ranges.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import operator
+import os
+import re
+import tempfile
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+
+Parser = Callable[[str, Any], Any]
+
+
+class SceneError(ValueError):
+    """Invalid scene file, key or value."""
+
+
+# --- field helpers: each returns a dataclass field whose metadata parses a raw value
+
+
+def _invalid(path: str, value: Any, rule: str) -> SceneError:
+    return SceneError(f"{path} = {value!r}: {rule}")
+
+
+def _type_error(path: str, expected: str, value: Any) -> SceneError:
+    return SceneError(
+        f"{path}: expected {expected}, got {value!r} ({type(value).__name__})"
+    )
+
+
+def _spec(default: Any, parse: Parser) -> Any:
+    return field(default=default, metadata={"parse": parse})
+
+
+_OPS = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
+
+
+def _number(kind: type, bounds: Sequence[str] = ()) -> Parser:
+    """Parser for an int or float; ``bounds`` are strings like ``"> 0"``."""
+    tests = [(_OPS[op], float(lim)) for op, lim in (b.split() for b in bounds)]
+    accepted = (int, float) if kind is float else (int,)
+
+    def parse(path: str, value: Any) -> Any:
+        if isinstance(value, bool) or not isinstance(value, accepted):
+            raise _type_error(
+                path, "a number" if kind is float else "an integer", value
+            )
+        if not math.isfinite(value):
+            raise _invalid(path, value, "must be a finite number")
+        if not all(op(value, lim) for op, lim in tests):
+            raise _invalid(path, value, "must be " + " and ".join(bounds))
+        return kind(value)
+
+    return parse
+
+
+def _float(default: float, *bounds: str) -> Any:
+    return _spec(default, _number(float, bounds))
+
+
+def _int(default: int, *bounds: str) -> Any:
+    return _spec(default, _number(int, bounds))
+
+
+def _bool(default: bool) -> Any:
+    def parse(path: str, value: Any) -> bool:
+        if not isinstance(value, bool):
+            raise _type_error(path, "a boolean (true/false)", value)
+        return value
+
+    return _spec(default, parse)
+
+
+def _string(path: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise _type_error(path, "a string", value)
+    return value
+
+
+def _choice(default: str, *options: str) -> Any:
+    def parse(path: str, value: Any) -> str:
+        if _string(path, value) not in options:
+            raise _invalid(
+                path, value, "must be one of " + ", ".join(map(repr, options))
+            )
+        return value
+
+    return _spec(default, parse)
+
+
+def _name(default: str) -> Any:
+    def parse(path: str, value: Any) -> str:
+        if not re.fullmatch(r"[A-Za-z0-9_-]+", _string(path, value)):
+            raise _invalid(
+                path, value, "must be a non-empty string of letters, digits, '_' or '-'"
+            )
+        return value
+
+    return _spec(default, parse)
+
+
+def _floats(default: tuple[float, ...]) -> Any:
+    def parse(path: str, value: Any) -> tuple[float, ...]:
+        if not isinstance(value, list | tuple) or not value:
+            raise _type_error(path, "a non-empty list of numbers", value)
+        item = _number(float)
+        return tuple(item(f"{path}[{i}]", v) for i, v in enumerate(value))
+
+    return _spec(default, parse)
+
+
+_PLATE_TOP = {"B": 0.5, "C": 0.75, "D": 1.0}  # top-face height as a fraction of depth
+
+
+def _position(default: str) -> Any:
+    def parse(path: str, value: Any) -> str | float:
+        if isinstance(value, str) and value in ("A", *_PLATE_TOP):
+            return value
+        if isinstance(value, int | float) and not isinstance(value, bool):
+            return _number(float)(path, value)
+        raise _invalid(
+            path, value, "must be 'A', 'B', 'C', 'D' or a number (top-face height in m)"
+        )
+
+    return _spec(default, parse)
+
+
+# --- schema
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Flume size [m]; ``depth`` is the still-water depth."""
+
+    length: float = _float(30.0, "> 0")
+    height: float = _float(0.35, "> 0")
+    depth: float = _float(0.2, "> 0")
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Particle spacing ``dp`` [m] and smoothing length factor ``coefh``."""
+
+    dp: float = _float(0.02, "> 0")
+    coefh: float = _float(1.3, ">= 0.5", "<= 3")
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Fluid properties and equation-of-state parameters."""
+
+    rho0: float = _float(1000.0, "> 0")
+    coefsound: float = _float(10.0, "> 0")
+    nu: float = _float(1e-6, ">= 0")
+    gravity: float = _float(9.81, ">= 0")
+    gamma: float = _float(7.0, ">= 1")
+
+
+@dataclass(frozen=True)
+class Physics:
+    """Numerical model choices."""
+
+    kernel: str = _choice("cubic", "cubic", "wendland")
+    viscosity: str = _choice(
+        "laminar", "laminar", "artificial", "laminar+artificial", "none"
+    )
+    alpha: float = _float(0.01, ">= 0")
+    density_filter: str = _choice("mls", "mls", "shepard", "none")
+    filter_every: int = _int(30, ">= 1")
+    xsph: float = _float(0.5, ">= 0", "<= 1")
+    density_diffusion: str = _choice("none", "none", "molteni")
+    delta: float = _float(0.1, ">= 0", "<= 1")
+
+
+@dataclass(frozen=True)
+class Time:
+    """Run length, CFL number and the time-step watchdog floor [s]."""
+
+    end: float = _float(14.0, "> 0")
+    cfl: float = _float(0.2, "> 0", "<= 1")
+    dt_min: float = _float(1e-8, "> 0")
+
+
+@dataclass(frozen=True)
+class Wavemaker:
+    """Piston wavemaker generating a solitary wave of ``height`` [m]."""
+
+    kind: str = _choice("goring_piston", "goring_piston", "none")
+    height: float = _float(0.024, "> 0")
+    klambda: float = _float(3.8, "> 0")
+
+
+@dataclass(frozen=True)
+class Plate:
+    """Submerged horizontal plate from x = ``start`` to ``start + length``."""
+
+    position: str | float = _position("B")
+    start: float = _float(8.0, ">= 0")
+    length: float = _float(4.0, "> 0")
+    thickness: float = _float(0.02, "> 0")
+
+    def z_top(self, depth: float) -> float:
+        """Top-face height [m] above the bed."""
+        if self.position == "A":
+            return self.thickness
+        if isinstance(self.position, str):
+            return _PLATE_TOP[self.position] * depth
+        return self.position
+
+    def z_bottom(self, depth: float) -> float:
+        """Bottom-face height [m] above the bed."""
+        return self.z_top(depth) - self.thickness
+
+
+@dataclass(frozen=True)
+class Gauges:
+    """Wave gauges at positions ``x`` [m], sampled every ``interval`` [s]."""
+
+    x: tuple[float, ...] = _floats((6.0, 10.0, 14.0))
+    interval: float = _float(0.01, "> 0")
+
+
+@dataclass(frozen=True)
+class Output:
+    """Snapshot interval [s] and whether to write VTU files."""
+
+    interval: float = _float(0.1, "> 0")
+    vtu: bool = _bool(True)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A complete scene; optional sections are ``None`` when absent."""
+
+    name: str = _name("solitary_flume")
+    domain: Domain = field(default_factory=Domain, metadata={"section": Domain})
+    resolution: Resolution = field(
+        default_factory=Resolution, metadata={"section": Resolution}
+    )
+    fluid: Fluid = field(default_factory=Fluid, metadata={"section": Fluid})
+    physics: Physics = field(default_factory=Physics, metadata={"section": Physics})
+    time: Time = field(default_factory=Time, metadata={"section": Time})
+    output: Output = field(default_factory=Output, metadata={"section": Output})
+    wavemaker: Wavemaker | None = field(default=None, metadata={"section": Wavemaker})
+    plate: Plate | None = field(default=None, metadata={"section": Plate})
+    gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
+
+
+# --- conversion
+
+
+def _keys(cls: type) -> list[str]:
+    return [f.name for f in fields(cls)]
+
+
+def _unknown(path: str, cls: type, section: str | None) -> SceneError:
+    where = f"keys in [{section}]" if section else "top-level keys"
+    return SceneError(f"unknown key {path!r}; allowed {where}: {', '.join(_keys(cls))}")
+
+
+def _build(cls: type, section: str, raw: Any) -> Any:
+    if not isinstance(raw, Mapping):
+        raise _type_error(section, "a table", raw)
+    for key in raw:
+        if key not in _keys(cls):
+            raise _unknown(f"{section}.{key}", cls, section)
+    return cls(
+        **{
+            f.name: f.metadata["parse"](f"{section}.{f.name}", raw[f.name])
+            for f in fields(cls)
+            if f.name in raw
+        }
+    )
+
+
+def _cross_check(s: Scene) -> None:
+    """Constraints that involve more than one key."""
+    d, dp = s.domain, s.resolution.dp
+    if d.depth >= d.height:
+        raise _invalid(
+            "domain.depth", d.depth, f"must be < domain.height ({d.height:g})"
+        )
+    if d.depth / dp < 4:
+        raise _invalid(
+            "resolution.dp",
+            dp,
+            f"too coarse: need domain.depth / dp >= 4 (dp <= {d.depth / 4:g})",
+        )
+    if s.wavemaker and s.wavemaker.height >= d.depth:
+        raise _invalid(
+            "wavemaker.height",
+            s.wavemaker.height,
+            f"must be < domain.depth ({d.depth:g})",
+        )
+    if p := s.plate:
+        if p.start + p.length > d.length:
+            raise _invalid(
+                "plate.length",
+                p.length,
+                f"plate.start + plate.length = {p.start + p.length:g} exceeds "
+                f"domain.length ({d.length:g})",
+            )
+        bottom, top = p.z_bottom(d.depth), p.z_top(d.depth)
+        if bottom < 0:
+            raise _invalid(
+                "plate.position",
+                p.position,
+                f"bottom face at z = {bottom:g} m is below the bed; "
+                f"the top face must be >= plate.thickness ({p.thickness:g})",
+            )
+        if top > d.height:
+            raise _invalid(
+                "plate.position",
+                p.position,
+                f"top face at z = {top:g} m is above domain.height ({d.height:g})",
+            )
+    if s.gauges:
+        for x in s.gauges.x:
+            if not 0 < x < d.length:
+                raise _invalid(
+                    "gauges.x",
+                    list(s.gauges.x),
+                    f"{x:g} is outside the domain; each x must be > 0 and "
+                    f"< domain.length ({d.length:g})",
+                )
+
+
+def scene_from_dict(data: Mapping[str, Any]) -> Scene:
+    """Validate a TOML-like dict and build a Scene (missing keys take defaults)."""
+    if not isinstance(data, Mapping):
+        raise _type_error("scene", "a table", data)
+    for key in data:
+        if key not in _keys(Scene):
+            raise _unknown(str(key), Scene, None)
+    values: dict[str, Any] = {}
+    for f in fields(Scene):
+        if f.name not in data:
+            continue
+        cls = f.metadata.get("section")
+        raw = data[f.name]
+        values[f.name] = (
+            _build(cls, f.name, raw) if cls else f.metadata["parse"](f.name, raw)
+        )
+    if (w := values.get("wavemaker")) and w.kind == "none":
+        values["wavemaker"] = None
+    scene = Scene(**values)
+    _cross_check(scene)
+    return scene
+
+
+def scene_to_dict(scene: Scene) -> dict[str, Any]:
+    """Plain dict of ``scene`` (lists for tuples, ``None`` sections omitted)."""
+    out: dict[str, Any] = {}
+    for f in fields(scene):
+        value = getattr(scene, f.name)
+        if f.metadata.get("section") is None:
+            out[f.name] = value
+        elif value is not None:
+            out[f.name] = {
+                k: list(v) if isinstance(v, tuple) else v
+                for k, v in asdict(value).items()
+            }
+    return out
+
+
+def _parse_value(text: str) -> Any:
+    try:
+        return tomllib.loads("v = " + text)["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_overrides(
+    data: Mapping[str, Any], overrides: Sequence[str]
+) -> dict[str, Any]:
+    """Copy of ``data`` with ``section.key=value`` (or ``name=value``) applied."""
+    out = copy.deepcopy(dict(data))
+    sections = {
+        f.name: f.metadata["section"] for f in fields(Scene) if "section" in f.metadata
+    }
+    for text in overrides:
+        path, sep, value = text.partition("=")
+        parts = path.strip().split(".")
+        try:
+            if not sep or not all(parts) or len(parts) > 2:
+                raise SceneError("expected 'section.key=value' or 'name=value'")
+            table, cls, section = out, Scene, None
+            if len(parts) == 2:
+                section = parts[0]
+                if section not in sections:
+                    raise _unknown(section, Scene, None)
+                table, cls = out.setdefault(section, {}), sections[section]
+                if not isinstance(table, dict):
+                    raise _type_error(section, "a table", table)
+            if parts[-1] not in _keys(cls):
+                raise _unknown(".".join(parts), cls, section)
+            table[parts[-1]] = _parse_value(value.strip())
+        except SceneError as err:
+            raise SceneError(f"override {text!r}: {err}") from None
+    return out
+
+
+def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
+    """Read a TOML scene file, apply ``overrides`` and validate."""
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise SceneError(f"{path}: scene file not found") from None
+    except OSError as err:
+        raise SceneError(f"{path}: cannot read scene file ({err})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise SceneError(f"{path}: invalid TOML ({err})") from None
+    try:
+        return scene_from_dict(apply_overrides(data, overrides))
+    except SceneError as err:
+        raise SceneError(f"{path}: {err}") from None
+
+
+def write_resolved(scene: Scene, path: str | Path) -> None:
+    """Atomically write ``scene`` with every default filled in as TOML."""
+    path = Path(path)
+    text = tomli_w.dumps(scene_to_dict(scene))
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise

@@ -1,0 +1,136 @@
+"""The WCSPH solver: effects chosen by the scene, the neighbour list, and one symplectic step."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from sphwave.forces import compute_rates
+from sphwave.geometry import Flume
+from sphwave.integrate import corrector, predictor, stable_dt
+from sphwave.kernels import Kernel
+from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid
+from sphwave.particles import MOVING, Particles
+from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.eos import TaitEOS, tait_pressure
+from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
+from sphwave.physics.plate import ThinPlate
+from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
+from sphwave.physics.xsph import XSPH
+from sphwave.wavemaker import GoringPiston
+
+
+class Effects(NamedTuple):
+    """The effects a scene names; None means not computed (compiled out of the loops)."""
+
+    laminar: LaminarViscosity | None = None
+    artificial: MonaghanArtificialViscosity | None = None
+    diffusion: MolteniColagrossi | None = None
+    xsph: XSPH | None = None
+    density_filter: MLSFilter | ShepardFilter | None = None
+    plate: ThinPlate | None = None
+
+
+@dataclass
+class Solver:
+    """Holds the particles and advances them; `step(dt_max)` makes one symplectic step."""
+
+    particles: Particles
+    flume: Flume
+    kernel: Kernel
+    eos: TaitEOS
+    gravity: float
+    effects: Effects
+    cfl: float
+    piston: GoringPiston | None = None
+    t: float = 0.0
+    steps: int = 0
+    dt: float = 0.0
+
+    def __post_init__(self) -> None:
+        p = self.particles
+        reach = 2.0 * self.kernel.h
+        stroke = self.piston.stroke if self.piston else 0.0
+        lo = p.pos.min(axis=0) - reach
+        hi = p.pos.max(axis=0) + reach
+        self.grid: CellGrid = make_grid(lo[0], hi[0] + stroke, lo[1],
+                                        max(hi[1], self.flume.height) + 0.5 * self.flume.height,
+                                        reach)
+        n = p.n
+        self.press = np.empty(n)
+        self.acc = np.zeros((n, 2))
+        self.drho = np.zeros(n)
+        self.xsph_vel = np.zeros((n, 2))
+        self.visc_rate = np.zeros(n)
+        self._vel_n = np.empty((n, 2))
+        self._rho_n = np.empty(n)
+        self._moving = p.kind == MOVING
+        self.move_boundaries(self.t)
+        self.sort()
+        self.rates()
+
+    # -- pieces of a step ---------------------------------------------------------------
+    def move_boundaries(self, t: float) -> None:
+        """Prescribed motion of the piston particles at time t."""
+        if self.piston is None:
+            return
+        p, m = self.particles, self._moving
+        p.pos[m, 0] = p.pos0[m, 0] + self.piston.position(t)
+        p.vel[m, 0] = self.piston.velocity(t)
+
+    def piston_x(self) -> float:
+        return self.piston.position(self.t) if self.piston else 0.0
+
+    def sort(self) -> None:
+        """Counting-sort the particles into cells (and reorder every array to match)."""
+        cells = cell_of_particles(self.particles.pos, self.grid)
+        order, self.cell_start = counting_sort(cells, self.grid.ncells)
+        self.particles.reorder(order)
+        self.cell = cells[order]
+        self._moving = self.particles.kind == MOVING
+
+    def rates(self) -> None:
+        p, e, g = self.particles, self.effects, self.grid
+        tait_pressure(self.eos, p.rho, self.press)
+        compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.cell,
+                      self.cell_start, g.nx, g.nz, self.kernel, self.gravity, e.laminar,
+                      e.artificial, e.diffusion, e.xsph, e.plate, self.acc, self.drho,
+                      self.xsph_vel, self.visc_rate)
+
+    def filter_density(self) -> None:
+        p, g, f = self.particles, self.grid, self.effects.density_filter
+        out = np.empty_like(p.rho)
+        filter_density(p.pos, p.rho, p.mass, p.kind, self.cell, self.cell_start, g.nx, g.nz,
+                       self.kernel, isinstance(f, MLSFilter), self.effects.plate, out)
+        p.rho[:] = out
+
+    def stable_dt(self) -> float:
+        return stable_dt(self.acc, self.visc_rate, self.particles.kind, self.kernel.h,
+                         self.eos.c0, self.cfl)
+
+    # -- the step -------------------------------------------------------------------------
+    def step(self, dt: float | None = None) -> float:
+        """One step of dt (default: the stable dt); returns it. Rates at t are up to date on
+        entry (computed at the end of the previous step or in __post_init__)."""
+        f = self.effects.density_filter
+        if f is not None and self.steps > 0 and self.steps % f.every == 0:
+            self.filter_density()
+            self.rates()
+        if dt is None:
+            dt = self.stable_dt()
+        p = self.particles
+        predictor(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
+                  self.eos.rho0, self._vel_n, self._rho_n)
+        self.move_boundaries(self.t + 0.5 * dt)
+        self.rates()
+        corrector(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
+                  self.eos.rho0, self._vel_n, self._rho_n)
+        self.t += dt
+        self.steps += 1
+        self.dt = dt
+        self.move_boundaries(self.t)
+        self.sort()
+        self.rates()
+        return dt

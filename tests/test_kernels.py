@@ -1,0 +1,44 @@
+"""Kernel normalisation and gradients, checked by quadrature and on a particle lattice."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from sphwave.kernels import kernel_dwdr_over_r, kernel_w, make_kernel
+
+
+@pytest.mark.parametrize("name", ["cubic", "wendland"])
+def test_kernel_integrates_to_one(name):
+    k = make_kernel(name, 0.013)
+    total, _ = quad(lambda r: 2 * np.pi * r * kernel_w(k, r), 0, 2 * k.h)
+    assert total == pytest.approx(1.0, abs=1e-10)
+    assert kernel_w(k, 2 * k.h) == 0.0
+
+
+@pytest.mark.parametrize("name", ["cubic", "wendland"])
+def test_gradient_matches_finite_difference(name):
+    k = make_kernel(name, 1.0)
+    for r in np.linspace(0.05, 1.95, 39):
+        fd = (kernel_w(k, r + 1e-6) - kernel_w(k, r - 1e-6)) / 2e-6
+        assert kernel_dwdr_over_r(k, r) * r == pytest.approx(fd, rel=1e-6, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["cubic", "wendland"])
+def test_lattice_sums(name):
+    """On a full square lattice (h = 1.3 dp) the discrete sum of V W is 1 and the discrete
+    gradient of a linear field recovers its slope, to within the lattice quadrature error.
+    Measured at h = 1.3 dp: sum 0.99995 (cubic), 1.0105 (Wendland); slope 3.032 (cubic),
+    2.922 (Wendland) for a true 3. Tolerances: 2 % on the sum, 4 % on the slope (the
+    measured errors with a margin; a wrong normalisation or sign is off by far more)."""
+    dp = 0.01
+    k = make_kernel(name, 1.3 * dp)
+    i = np.arange(-5, 6) * dp
+    x, z = np.meshgrid(i, i)
+    r = np.hypot(x, z).ravel()
+    w = np.array([kernel_w(k, ri) for ri in r])
+    assert (w * dp * dp).sum() == pytest.approx(1.0, rel=2e-2)
+    # grad f for f = 3 x: sum_b V_b (f_b - f_a) grad_a W_ab with a at the origin.
+    f = np.array([kernel_dwdr_over_r(k, ri) for ri in r])
+    gx = (-x.ravel()) * f  # grad_a W_ab = (r_a - r_b) f, r_a = 0
+    slope = (dp * dp * (3 * x.ravel()) * gx).sum()
+    assert slope == pytest.approx(3.0, rel=4e-2)

@@ -1,0 +1,65 @@
+"""A short run writes a VTU series ParaView opens, a .pvd with times, and the HDF5 series."""
+
+import h5py
+import meshio
+import numpy as np
+import pytest
+
+from sphwave.io.vtu import read_pvd, read_vtu
+from sphwave.run import make_simulation
+from sphwave.scene import load_scene, scene_from_dict
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    scene = scene_from_dict({
+        "name": "tiny", "domain": {"length": 1.5}, "resolution": {"dp": 0.025},
+        "wavemaker": {"height": 0.03}, "gauges": {"x": [0.5, 1.0], "interval": 0.01},
+        "time": {"end": 0.2}, "output": {"interval": 0.05},
+    })
+    sim = make_simulation(scene, out, progress=False)
+    sim.run()
+    return out, sim
+
+
+def test_pvd_lists_every_vtu_with_its_time(run_dir):
+    out, _ = run_dir
+    entries = read_pvd(out / "particles.pvd")
+    assert [t for t, _ in entries] == pytest.approx([0.0, 0.05, 0.1, 0.15, 0.2], abs=1e-12)
+    for t, path in entries:
+        snap = read_vtu(path)
+        assert snap.time == pytest.approx(t, abs=1e-12)
+    mesh = meshio.read(entries[-1][1])
+    assert mesh.points.shape[1] == 3 and np.all(mesh.points[:, 1] == 0.0)
+    assert mesh.point_data["velocity"].shape == (len(mesh.points), 3)
+    assert set(np.unique(mesh.point_data["kind"])) == {0, 1, 2}
+    for key in ("pressure", "density", "mass"):
+        assert np.isfinite(mesh.point_data[key]).all()
+
+
+def test_timeseries_has_gauges_and_diagnostics_with_units(run_dir):
+    out, sim = run_dir
+    with h5py.File(out / "timeseries.h5") as f:
+        assert list(f["gauges/x"][:]) == [0.5, 1.0]
+        t = f["gauges/time"][:]
+        assert f["gauges/eta"].shape == (len(t), 2)
+        assert np.diff(t) == pytest.approx(np.full(len(t) - 1, 0.01), abs=1e-9)
+        assert f["gauges/eta"].attrs["units"] == "m"
+        for key in ("time", "dt", "mass", "kinetic_energy", "max_speed", "rho_min", "rho_max"):
+            assert f[f"diagnostics/{key}"].shape == t.shape
+            assert "units" in f[f"diagnostics/{key}"].attrs
+        mass = f["diagnostics/mass"][:]
+        assert np.all(mass == mass[0])  # no particle is created or destroyed
+        assert f.attrs["steps"] == sim.steps
+
+
+def test_resolved_scene_reloads_identically(run_dir):
+    out, _ = run_dir
+    scene = load_scene(out / "scene.resolved.toml")
+    assert scene.name == "tiny" and scene.resolution.dp == 0.025 and scene.time.end == 0.2
+
+
+def test_no_temporary_files_left(run_dir):
+    out, _ = run_dir
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
