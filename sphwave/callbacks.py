@@ -127,3 +127,40 @@ class FiniteCheck:
             raise InstabilityError(
                 f"time step collapsed to {s.dt:.3g} s (< time.dt_min = {self.dt_min:g}) at step "
                 f"{s.steps}, t = {s.t:.6g} s")
+
+
+class PlateProbes:
+    """Pressure just above and below the plate at x_probe, and the vertical force per unit
+    width F_z = integral over the plate of (p_below - p_above) dx -> /plate.
+
+    Pressures are interpolated (first-order MLS, probes.py) on each effective face, from the
+    fluid on that face's side, at every plate column; F_z is their midpoint-rule integral.
+    A plate resting on the bed has no fluid below: p_below is 0 there (F_z = -int p_above)."""
+
+    UNITS = {"time": "s", "pressure_above": "Pa", "pressure_below": "Pa",
+             "force_z": "N/m"}
+
+    def __init__(self, solver, series: TimeSeriesFile, schedule, x_probe: float) -> None:
+        fl = solver.flume
+        x0, x1, _, _ = fl.plate_box
+        self.columns = np.arange(x0, x1 + 0.5 * fl.dp, fl.dp)
+        self.x_probe = x_probe
+        self.on_bed = fl.plate is None
+        bottom, top = fl.plate_faces
+        self.z_above = top
+        self.z_below = bottom
+        self.series = series
+        self.schedule = schedule
+        series.set_static("plate/x_probe", np.array(x_probe), "m")
+        series.set_static("plate/faces", np.array(fl.plate_faces), "m")
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        interp = interpolator(s)
+        xs = np.append(self.columns, self.x_probe)
+        above = np.nan_to_num(interp.field(s.press, xs, self.z_above))
+        below = np.zeros_like(above) if self.on_bed else np.nan_to_num(
+            interp.field(s.press, xs, self.z_below))
+        force = float(((below - above)[:-1]).sum() * s.flume.dp)
+        self.series.append("plate", {"time": s.t, "pressure_above": above[-1],
+                                     "pressure_below": below[-1], "force_z": force}, self.UNITS)

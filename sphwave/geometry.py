@@ -4,7 +4,9 @@ Fluid particles sit on a lattice of spacing dp at (dp/2 + i dp, dp/2 + j dp), so
 fills [0, L] x [0, h] exactly. Each solid is nl = ceil(2h/dp) layers of boundary particles
 (enough to fill the kernel support), its first layer dp from the nearest fluid particle:
 bed at z = -dp/2 - j dp, piston at x = -dp/2 - j dp, end wall at x = L + dp/2 + j dp.
-Density starts hydrostatic, rho = rho0 (1 + rho0 g (h - z) / B)^(1/gamma).
+Density starts hydrostatic, rho = rho0 (1 + rho0 g (h - z) / B)^(1/gamma), and each particle's
+mass is rho dp^2, so that its volume m / rho is exactly the lattice cell dp^2 (with a uniform
+mass rho0 dp^2 the deep particles would start with too small a volume, out of equilibrium).
 """
 
 from __future__ import annotations
@@ -30,6 +32,18 @@ class Flume:
     layers: int
     plate: ThinPlate | None = None  # the thin-plate visibility, None when there is none
     plate_box: tuple[float, float, float, float] | None = None  # x0, x1, z_bottom, z_top
+    plate_faces: tuple[float, float] | None = None  # effective bottom and top faces (m)
+
+    def in_plate(self, pos: np.ndarray) -> np.ndarray:
+        """Mask of points past the first layer of plate particles on either face (inside the
+        plate, between its columns' centres)."""
+        if self.plate_box is None:
+            return np.zeros(len(pos), dtype=bool)
+        x0, x1, _, _ = self.plate_box
+        bottom, top = self.plate_faces
+        half = 0.5 * self.dp
+        x, z = pos[:, 0], pos[:, 1]
+        return (x >= x0) & (x <= x1) & (z > bottom + half) & (z < top - half)
 
     def outside(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         """Mask of points beyond the first layer of a wall: out of the tank."""
@@ -55,43 +69,54 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
     rows = dp * (0.5 + np.arange(nrow))
     walls_z = dp * (0.5 + np.arange(round(height / dp)))
     outward = dp * (0.5 + np.arange(layers))
-    m = eos.rho0 * dp * dp
 
     def solid(xs: np.ndarray, zs: np.ndarray, kind: int) -> Particles:
         x, z = np.meshgrid(xs, zs, indexing="ij")
-        return block(xs, zs, kind, _hydrostatic(eos, gravity, depth, z.ravel()), m)
+        rho = _hydrostatic(eos, gravity, depth, z.ravel())
+        p = block(xs, zs, kind, rho, 0.0)
+        p.mass = rho * dp * dp  # V = m / rho = dp^2: the lattice starts in equilibrium
+        return p
 
     fluid = solid(cols, rows, FLUID)
     bed_x = np.concatenate([-outward[::-1], cols, length + outward])
     parts = [solid(bed_x, -outward, FIXED), solid(-outward, walls_z, MOVING),
              solid(length + outward, walls_z, FIXED)]
-    thin = box = None
+    thin = box = faces = None
     if plate is not None:
-        thin, box, plate_parts = _plate(plate, cols, rows, dp, layers, solid)
+        thin, box, faces, removed, plate_parts = _plate(plate, cols, rows, dp, layers, solid)
         x, z = fluid.pos[:, 0], fluid.pos[:, 1]
-        inside = (x >= box[0]) & (x <= box[1]) & (z >= box[2]) & (z <= box[3])
+        inside = (x >= box[0]) & (x <= box[1]) & np.isin(z, removed)
         fluid.reorder(np.flatnonzero(~inside))
         parts += plate_parts
     particles = Particles.concatenate([fluid, *parts])
-    return particles, Flume(length, height, depth, dp, layers, thin, box)
+    return particles, Flume(length, height, depth, dp, layers, thin, box, faces)
 
 
 def _plate(plate, cols, rows, dp, layers, solid):
-    """Plate particles aligned with the fluid lattice: each face's first layer sits dp from
-    the nearest fluid row, so the effective faces are within dp/2 of the nominal ones."""
+    """Plate particles aligned with the fluid lattice. The fluid rows within the plate (at
+    least the one nearest its middle) are removed; each face's first layer of boundary
+    particles sits dp from the nearest remaining fluid row, so the effective faces lie
+    within dp/2 of the nominal ones. Returns the thin-plate test (None for a plate on the
+    bed), the nominal box, the effective faces, the removed rows and the particles."""
     start, length, zb, zt = plate
-    xs = cols[(cols >= start) & (cols <= start + length)]
+    eps = 1e-9 * dp
+    xs = cols[(cols >= start - eps) & (cols <= start + length + eps)]
     if xs.size == 0:
         raise ValueError(f"plate: length {length} is shorter than one particle spacing {dp}")
     box = (float(xs[0]), float(xs[-1]), zb, zt)
-    above = rows[rows > zt]
-    top_first = (above[0] if above.size else zt + 0.5 * dp) - dp
+    removed = rows[(rows >= zb - eps) & (rows <= zt + eps)]
+    if removed.size == 0:
+        removed = rows[[np.argmin(np.abs(rows - 0.5 * (zb + zt)))]]
+    above = rows[rows > removed[-1]]
+    top_first = (above[0] if above.size else removed[-1] + dp) - dp
     tops = top_first - dp * np.arange(layers)
-    if zb <= 0.0:  # resting on the bed: a solid step, no fluid below it, no thin-plate test
+    if zb <= eps:  # resting on the bed: a solid step, no fluid below it, no thin-plate test
         zs = np.arange(top_first, -0.5 * dp, -dp)
-        return None, box, [solid(xs, zs, FIXED)]
-    below = rows[rows < zb]
-    bottom_first = (below[-1] if below.size else zb - 0.5 * dp) + dp
+        return None, box, (0.0, top_first + 0.5 * dp), removed, [solid(xs, zs, FIXED)]
+    below = rows[rows < removed[0]]
+    bottom_first = (below[-1] if below.size else 0.0) + dp
     bottoms = bottom_first + dp * np.arange(layers)
     thin = ThinPlate(box[0] - 0.5 * dp, box[1] + 0.5 * dp, 0.5 * (top_first + bottom_first))
-    return thin, box, [solid(xs, tops, PLATE_TOP), solid(xs, bottoms, PLATE_BOTTOM)]
+    faces = (bottom_first - 0.5 * dp, top_first + 0.5 * dp)
+    return thin, box, faces, removed, [solid(xs, tops, PLATE_TOP),
+                                       solid(xs, bottoms, PLATE_BOTTOM)]

@@ -2,9 +2,14 @@
 
 - Free surface at x: the highest z where the kernel sum sum_b V_b W(r - r_b) equals 1/2
   (a half-filled kernel); eta = z - h.
-- Pressure (or any field) at a point: Shepard-normalised sum_b f_b V_b W / sum_b V_b W.
+- Pressure (or any field) at a point: first-order MLS interpolation (the correction of
+  physics/filters.py, with Shepard sum f V W / sum V W as its fallback). Shepard alone is
+  biased next to a wall, where the kernel is cut: in hydrostatic water it reads rho g times
+  the offset of the kernel's centroid too low (7.7 % at a plate face at h = 1.3 dp); the
+  first-order correction reproduces any linear field, so the hydrostatic one exactly.
 The same `Interpolator` works on the solver's arrays during a run and on VTU files after it.
 Fluid behind a thin plate is invisible to a probe point (the solver's own visibility test).
+The fluid is sorted by x once, so each probe only visits the particles within 2h in x.
 """
 
 from __future__ import annotations
@@ -14,22 +19,26 @@ from numba import njit
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.particles import FLUID
+from sphwave.physics.filters import mls_value
 from sphwave.physics.plate import ThinPlate, visible
 
 
 @njit(cache=True)
-def _sums(px, pz, pos, vol, values, kern: Kernel, plate):
-    """(sum V W, sum f V W) at the point (px, pz) over the given particles."""
+def _sums(px, pz, xs, zs, vol, values, kern: Kernel, plate):
+    """(sum V W, sum f V W) at (px, pz) over the particles sorted by x in xs."""
+    reach = 2.0 * kern.h
+    lo = np.searchsorted(xs, px - reach)
+    hi = np.searchsorted(xs, px + reach)
     s = 0.0
     sf = 0.0
-    supp2 = 4.0 * kern.h * kern.h
-    for b in range(pos.shape[0]):
-        dx = px - pos[b, 0]
-        dz = pz - pos[b, 1]
+    supp2 = reach * reach
+    for b in range(lo, hi):
+        dx = px - xs[b]
+        dz = pz - zs[b]
         r2 = dx * dx + dz * dz
         if r2 >= supp2:
             continue
-        if plate is not None and not visible(plate, px, pz, pos[b, 0], pos[b, 1], FLUID):
+        if plate is not None and not visible(plate, px, pz, xs[b], zs[b], FLUID):
             continue
         vw = vol[b] * kernel_w(kern, np.sqrt(r2))
         s += vw
@@ -38,21 +47,52 @@ def _sums(px, pz, pos, vol, values, kern: Kernel, plate):
 
 
 @njit(cache=True)
-def _surface(x, z_floor, z_top, pos, vol, kern: Kernel, plate, tol):
+def _fields(px, pz, xs, zs, vol, values, kern: Kernel, plate, out):
+    """First-order MLS interpolation of `values` at each point (NaN with no fluid near)."""
+    reach = 2.0 * kern.h
+    supp2 = reach * reach
+    for i in range(px.shape[0]):
+        lo = np.searchsorted(xs, px[i] - reach)
+        hi = np.searchsorted(xs, px[i] + reach)
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        s0 = s1 = s2 = 0.0
+        for b in range(lo, hi):
+            dx = px[i] - xs[b]
+            dz = pz[i] - zs[b]
+            r2 = dx * dx + dz * dz
+            if r2 >= supp2:
+                continue
+            if plate is not None and not visible(plate, px[i], pz[i], xs[b], zs[b], FLUID):
+                continue
+            vw = vol[b] * kernel_w(kern, np.sqrt(r2))
+            a00 += vw
+            a01 += vw * dx
+            a02 += vw * dz
+            a11 += vw * dx * dx
+            a12 += vw * dx * dz
+            a22 += vw * dz * dz
+            fw = vw * values[b]
+            s0 += fw
+            s1 += fw * dx
+            s2 += fw * dz
+        out[i] = mls_value(a00, a01, a02, a11, a12, a22, s0, s1, s2) if a00 > 0.0 else np.nan
+
+
+@njit(cache=True)
+def _surface(x, z_floor, z_top, xs, zs, vol, kern: Kernel, plate, tol):
     """Highest z in [z_floor, z_top] where the kernel sum crosses 1/2 (z_floor if none)."""
-    dummy = np.zeros(pos.shape[0])
     step = 0.25 * kern.h
     z_hi = z_top
     z = z_top
     while z > z_floor:
         z = max(z - step, z_floor)
-        s, _ = _sums(x, z, pos, vol, dummy, kern, plate)
+        s, _ = _sums(x, z, xs, zs, vol, vol, kern, plate)
         if s >= 0.5:
             lo = z
             hi = z_hi
             while hi - lo > tol:
                 mid = 0.5 * (lo + hi)
-                s, _ = _sums(x, mid, pos, vol, dummy, kern, plate)
+                s, _ = _sums(x, mid, xs, zs, vol, vol, kern, plate)
                 if s >= 0.5:
                     lo = mid
                 else:
@@ -68,45 +108,44 @@ class Interpolator:
     def __init__(self, pos: np.ndarray, rho: np.ndarray, mass: np.ndarray, kind: np.ndarray,
                  kernel: Kernel, plate: ThinPlate | None = None,
                  plate_box: tuple[float, float, float, float] | None = None) -> None:
-        fluid = kind == FLUID
-        self.pos = np.ascontiguousarray(pos[fluid, :2], dtype=np.float64)
-        self.vol = np.ascontiguousarray(mass[fluid] / rho[fluid], dtype=np.float64)
-        self.fluid = fluid
+        fluid = np.flatnonzero(kind == FLUID)
+        order = fluid[np.argsort(pos[fluid, 0], kind="stable")]
+        self._order = order
+        self.xs = np.ascontiguousarray(pos[order, 0], dtype=np.float64)
+        self.zs = np.ascontiguousarray(pos[order, 1], dtype=np.float64)
+        self.vol = np.ascontiguousarray(mass[order] / rho[order], dtype=np.float64)
         self.kernel = kernel
         self.plate = plate
         self.plate_box = plate_box
 
-    def _near(self, x: float, z: float | None = None) -> np.ndarray:
-        reach = 2.0 * self.kernel.h
-        m = np.abs(self.pos[:, 0] - x) < reach
-        if z is not None:
-            m &= np.abs(self.pos[:, 1] - z) < reach
-        return np.flatnonzero(m)
-
     def free_surface(self, x: float) -> float:
         """Height z of the free surface above x (m). Over a plate, the search stops at its
         top face (a dry plate gives its top face)."""
-        idx = self._near(x)
         floor = 0.0
         box = self.plate_box
         if box is not None and box[0] - 0.5 * self.kernel.h <= x <= box[1] + 0.5 * self.kernel.h:
             floor = box[3]
-        if idx.size == 0:
+        reach = 2.0 * self.kernel.h
+        lo, hi = np.searchsorted(self.xs, [x - reach, x + reach])
+        if hi <= lo:
             return floor
-        pos = self.pos[idx]
-        top = pos[:, 1].max() + 2.0 * self.kernel.h
-        return _surface(x, floor, top, pos, self.vol[idx], self.kernel, self.plate,
-                        1e-4 * self.kernel.h)
+        top = self.zs[lo:hi].max() + reach
+        return _surface(float(x), floor, top, self.xs, self.zs, self.vol, self.kernel,
+                        self.plate, 1e-4 * self.kernel.h)
 
     def kernel_sum(self, x: float, z: float) -> float:
-        idx = self._near(x, z)
-        s, _ = _sums(x, z, self.pos[idx], self.vol[idx], self.vol[idx], self.kernel, self.plate)
+        s, _ = _sums(float(x), float(z), self.xs, self.zs, self.vol, self.vol, self.kernel,
+                     self.plate)
         return s
 
-    def field(self, values: np.ndarray, x: float, z: float) -> float:
-        """Shepard-normalised value of a per-particle field (all particles' array) at (x, z);
-        NaN where no fluid is within reach."""
-        idx = self._near(x, z)
-        vals = np.ascontiguousarray(values[self.fluid][idx], dtype=np.float64)
-        s, sf = _sums(x, z, self.pos[idx], self.vol[idx], vals, self.kernel, self.plate)
-        return sf / s if s > 0.0 else float("nan")
+    def field(self, values: np.ndarray, x, z) -> np.ndarray | float:
+        """Interpolated (first-order MLS) value of a per-particle field (an array over all
+        particles, as passed to the constructor) at the points (x, z); NaN where no fluid is
+        within 2h."""
+        px, pz = np.broadcast_arrays(np.asarray(x, dtype=np.float64),
+                                     np.asarray(z, dtype=np.float64))
+        out = np.empty(px.size)
+        vals = np.ascontiguousarray(values[self._order], dtype=np.float64)
+        _fields(np.ascontiguousarray(px.ravel()), np.ascontiguousarray(pz.ravel()), self.xs,
+                self.zs, self.vol, vals, self.kernel, self.plate, out)
+        return float(out[0]) if px.ndim == 0 else out.reshape(px.shape)

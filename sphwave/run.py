@@ -9,7 +9,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from sphwave.build import build_solver
-from sphwave.callbacks import Diagnostics, FiniteCheck, GaugeSampler, Progress
+from sphwave.callbacks import Diagnostics, FiniteCheck, GaugeSampler, PlateProbes, Progress
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.scene import Scene, write_resolved
 from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
@@ -33,6 +33,9 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     sim.callbacks["diagnostics"] = Diagnostics(series, replace(sample))
     if scene.gauges is not None:
         sim.callbacks["gauges"] = GaugeSampler(scene.gauges.x, series, replace(sample))
+    if scene.plate is not None:  # pressures at the plate's middle (gauge II in the seed)
+        middle = scene.plate.start + 0.5 * scene.plate.length
+        sim.callbacks["plate"] = PlateProbes(solver, series, replace(sample), middle)
     if progress:
         sim.callbacks["progress"] = Progress(WallTimeInterval(1.0))
     if scene.output.vtu:

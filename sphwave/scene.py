@@ -151,10 +151,14 @@ class Domain:
 
 @dataclass(frozen=True)
 class Resolution:
-    """Particle spacing ``dp`` [m] and smoothing length factor ``coefh``."""
+    """Particle spacing ``dp`` [m] and smoothing length factor ``coefh`` (h = coefh dp).
+
+    coefh defaults to 2.0, not the 1.3 common in DualSPHysics: with 1.3 (about 21
+    neighbours) the solitary wave loses 20-25 % of its height within 20 depths and still
+    water carries currents of ~5 % sqrt(g h); see "Smoothing length" in README.md."""
 
     dp: float = _float(0.02, "> 0")
-    coefh: float = _float(1.3, ">= 0.5", "<= 3")
+    coefh: float = _float(2.0, ">= 0.5", "<= 3")
 
 
 @dataclass(frozen=True)
@@ -172,7 +176,8 @@ class Fluid:
 class Physics:
     """Numerical model choices."""
 
-    kernel: str = _choice("cubic", "cubic", "wendland")
+    # Wendland C2 by default: the seed's cubic spline pairs (clumps) at h = 2 dp.
+    kernel: str = _choice("wendland", "cubic", "wendland")
     viscosity: str = _choice(
         "laminar", "laminar", "artificial", "laminar+artificial", "none"
     )

@@ -89,7 +89,7 @@ def test_defaults_from_empty_dict() -> None:
     assert scene == Scene()
     assert scene.name == "solitary_flume"
     assert scene.domain == Domain(length=30.0, height=0.35, depth=0.2)
-    assert scene.resolution == Resolution(dp=0.02, coefh=1.3)
+    assert scene.resolution == Resolution(dp=0.02, coefh=2.0)
     assert scene.physics.viscosity == "laminar"
     assert scene.output == Output(interval=0.1, vtu=True)
     assert scene.wavemaker is None and scene.plate is None and scene.gauges is None
@@ -126,7 +126,7 @@ def test_write_resolved_fills_defaults(tmp_path: Path) -> None:
     out = tmp_path / "resolved.toml"
     write_resolved(scene_from_dict({"gauges": {"x": [5]}}), out)
     data = tomllib.loads(out.read_text())
-    assert data["resolution"] == {"dp": 0.02, "coefh": 1.3}
+    assert data["resolution"] == {"dp": 0.02, "coefh": 2.0}
     assert data["gauges"] == {"x": [5.0], "interval": 0.01}
     assert "plate" not in data and "wavemaker" not in data
     write_resolved(Scene(), out)  # overwrite in place
@@ -329,7 +329,7 @@ def test_wavemaker_kind_none() -> None:
 
 def test_physics_defaults_match_docs() -> None:
     assert Physics() == Physics(
-        kernel="cubic",
+        kernel="wendland",
         viscosity="laminar",
         alpha=0.01,
         density_filter="mls",

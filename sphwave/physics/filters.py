@@ -66,13 +66,17 @@ def filter_density(pos, rho, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
                 s0 += mw
                 s1 += mw * dx
                 s2 += mw * dz
-        out[a] = s0 / a00
-        if mls:
-            # beta = A^-1 e0 by cofactors (A symmetric 3x3).
-            c00 = a11 * a22 - a12 * a12
-            c01 = a02 * a12 - a01 * a22
-            c02 = a01 * a12 - a02 * a11
-            det = a00 * c00 + a01 * c01 + a02 * c02
-            scale = a00 * (a11 * a22 + 1e-300)
-            if abs(det) > 1e-6 * abs(scale):
-                out[a] = (c00 * s0 + c01 * s1 + c02 * s2) / det
+        out[a] = mls_value(a00, a01, a02, a11, a12, a22, s0, s1, s2) if mls else s0 / a00
+
+
+@njit(cache=True, inline="always")
+def mls_value(a00, a01, a02, a11, a12, a22, s0, s1, s2):
+    """beta . s with beta = A^-1 e0 (first-order MLS, A symmetric 3x3, by cofactors); the
+    Shepard value s0 / a00 where A is near singular."""
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    if abs(det) > 1e-6 * abs(a00 * (a11 * a22 + 1e-300)):
+        return (c00 * s0 + c01 * s1 + c02 * s2) / det
+    return s0 / a00

@@ -1,0 +1,80 @@
+"""Validation plots by script (matplotlib, Agg): gauges against theory, the plate study."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from sphwave.analysis.metrics import crest  # noqa: E402
+from sphwave.analysis.solitary import (  # noqa: E402
+    first_order,
+    first_order_celerity,
+    grimshaw,
+    grimshaw_celerity,
+)
+
+
+def plot_gauges_vs_theory(outdir: Path, metrics: dict, path: Path) -> Path:
+    """eta(t)/H at every gauge with the first-order and Grimshaw waves, crest-aligned."""
+    with h5py.File(Path(outdir) / "timeseries.h5") as f:
+        x, t, eta = f["gauges/x"][:], f["gauges/time"][:], f["gauges/eta"][:]
+    height, depth = metrics["H"], metrics["h"]
+    c1, c3 = first_order_celerity(height, depth), grimshaw_celerity(height, depth)
+    fig, axes = plt.subplots(len(x), 1, figsize=(8, 2.4 * len(x)), sharex=True, squeeze=False)
+    for j, ax in enumerate(axes[:, 0]):
+        cr = crest(t, eta[:, j])
+        tau = t - cr.time
+        ax.plot(tau, eta[:, j] / height, "k", lw=1.5, label="sphwave")
+        ax.plot(tau, first_order(-c1 * tau, height, depth) / height, "--", label="sech$^2$")
+        ax.plot(tau, grimshaw(-c3 * tau, height, depth) / height, ":", label="Grimshaw")
+        ax.set_ylabel(r"$\eta / H$")
+        ax.set_title(f"gauge at x = {x[j]:g} m (crest {cr.height / height:.3f} H)", fontsize=9)
+        ax.set_xlim(-4, 4)
+    axes[0, 0].legend(fontsize=8)
+    axes[-1, 0].set_xlabel("t - t$_{crest}$ (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_plate_study(outroot: Path, positions: list[str]) -> list[Path]:
+    """Figs. 9-13 of the seed: eta at gauges I-III, pressure at gauge II and F_z, for A-D."""
+    outroot = Path(outroot)
+    data = {}
+    for pos in positions:
+        with h5py.File(outroot / pos / "timeseries.h5") as f:
+            data[pos] = {k: f[k][:] for k in ("gauges/time", "gauges/eta", "plate/time",
+                                              "plate/pressure_above", "plate/force_z")}
+    paths = []
+    for j, name in enumerate(("I", "II", "III")):
+        fig, ax = plt.subplots(figsize=(8, 3))
+        for pos, d in data.items():
+            if d["gauges/eta"].shape[1] > j:
+                ax.plot(d["gauges/time"], d["gauges/eta"][:, j], label=pos)
+        ax.set(xlabel="t (s)", ylabel=r"$\eta$ (m)", title=f"free surface at gauge {name}")
+        ax.legend()
+        fig.tight_layout()
+        paths.append(outroot / f"eta_gauge_{name}.png")
+        fig.savefig(paths[-1], dpi=120)
+        plt.close(fig)
+    for key, label, fname in (("plate/pressure_above", "p - p(0) above the plate (Pa)",
+                               "pressure_gauge_II.png"),
+                              ("plate/force_z", "F$_z$ - F$_z$(0) (N/m)", "force_z.png")):
+        fig, ax = plt.subplots(figsize=(8, 3))
+        for pos, d in data.items():
+            ax.plot(d["plate/time"], d[key] - d[key][0], label=pos)
+        ax.set(xlabel="t (s)", ylabel=label)
+        ax.legend()
+        fig.tight_layout()
+        paths.append(outroot / fname)
+        fig.savefig(paths[-1], dpi=120)
+        plt.close(fig)
+    return paths
+
+

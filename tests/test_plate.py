@@ -1,0 +1,96 @@
+"""A thin plate acts as a wall: hydrostatic pressure on both faces, buoyancy, no crossing."""
+
+import numpy as np
+import pytest
+
+from sphwave.particles import FLUID
+from sphwave.run import make_simulation
+from sphwave.scene import scene_from_dict
+
+G, RHO = 9.81, 1000.0
+
+
+def plate_scene(position, thickness=0.02, wave=False, end=3.0, dp=0.02, **extra):
+    data = {"name": f"plate_{position}", "domain": {"length": 3.0},
+            "resolution": {"dp": dp}, "time": {"end": end},
+            "plate": {"position": position, "start": 1.0, "length": 1.0,
+                      "thickness": thickness},
+            "gauges": {"x": [0.5, 1.5, 2.5]}, "output": {"interval": 1.0, "vtu": False}}
+    if wave:
+        data["wavemaker"] = {"height": 0.024}
+    data.update(extra)
+    return scene_from_dict(data)
+
+
+def side_of_plate(sim):
+    """+1 above / -1 below the plate's mid-plane for fluid well inside its x-range, by pid."""
+    p = sim.solver.particles
+    thin = sim.solver.flume.plate
+    f = (p.kind == FLUID) & (p.pos[:, 0] > thin.x0 + 0.2) & (p.pos[:, 0] < thin.x1 - 0.2)
+    return dict(zip(p.pid[f], np.sign(p.pos[f, 1] - thin.zm), strict=True))
+
+
+def inside_plate(sim):
+    """Fluid particles past the first layer of plate particles (see Flume.in_plate)."""
+    p = sim.solver.particles
+    return int(sim.solver.flume.in_plate(p.pos[p.kind == FLUID]).sum())
+
+
+@pytest.fixture(scope="module", params=[0.02, 0.01])
+def still_b(request, tmp_path_factory):
+    """Still water, plate at B; thickness 0.02 (one layer at dp = 0.02) and 0.01 (thinner
+    than a particle spacing: the single-layer limit)."""
+    sim = make_simulation(plate_scene("B", thickness=request.param),
+                          tmp_path_factory.mktemp("still_b"), progress=False)
+    before = side_of_plate(sim)
+    sim.run()
+    return sim, before
+
+
+def test_still_pressures_are_hydrostatic_on_both_faces(still_b):
+    sim, _ = still_b
+    ser = sim.callbacks["plate"].series
+    probes = sim.callbacks["plate"]
+    t = ser.column("plate", "time")
+    late = t >= 1.0  # after the initial settling
+    depth = sim.solver.flume.depth
+    above = ser.column("plate", "pressure_above")[late].mean()
+    below = ser.column("plate", "pressure_below")[late].mean()
+    assert above == pytest.approx(RHO * G * (depth - probes.z_above), rel=0.02)
+    assert below == pytest.approx(RHO * G * (depth - probes.z_below), rel=0.02)
+
+
+def test_still_force_is_buoyancy(still_b):
+    """Net upward force = rho g (effective thickness) L, within 10 % (the issue's band)."""
+    sim, _ = still_b
+    ser = sim.callbacks["plate"].series
+    probes = sim.callbacks["plate"]
+    late = ser.column("plate", "time") >= 1.0
+    force = ser.column("plate", "force_z")[late].mean()
+    length = len(probes.columns) * sim.solver.flume.dp
+    buoyancy = RHO * G * (probes.z_above - probes.z_below) * length
+    assert force == pytest.approx(buoyancy, rel=0.10)
+
+
+def test_no_particle_crosses_the_still_plate(still_b):
+    sim, before = still_b
+    after = side_of_plate(sim)
+    assert all(after.get(pid, s) == s for pid, s in before.items())
+    assert inside_plate(sim) == 0
+
+
+@pytest.mark.parametrize("position", ["A", "B", "C", "D"])
+def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
+    """The seed's wave over a 1 m plate at each position, 4 s (the crest crosses it)."""
+    scene = plate_scene(position, wave=True, end=4.0)
+    sim = make_simulation(scene, tmp_path, progress=False)
+    p = sim.solver.particles
+    mass0 = p.mass[p.kind == FLUID].sum()
+    before = side_of_plate(sim) if sim.solver.flume.plate is not None else {}
+    sim.run()
+    p = sim.solver.particles
+    assert p.mass[p.kind == FLUID].sum() == mass0
+    assert inside_plate(sim) == 0
+    after = side_of_plate(sim) if before else {}
+    assert all(after.get(pid, s) == s for pid, s in before.items())
+    assert np.isfinite(p.pos).all()
