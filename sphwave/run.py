@@ -9,7 +9,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from sphwave.build import build_solver
-from sphwave.callbacks import Diagnostics, FiniteCheck, GaugeSampler, PlateProbes, Progress
+from sphwave.callbacks import Diagnostics, GaugeSampler, PlateProbes, Progress, Watchdog
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.scene import Scene, write_resolved
 from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
@@ -29,7 +29,7 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     series.attrs.update({"scene": scene.name, "dp": scene.resolution.dp,
                          "smoothing_length": solver.kernel.h, "depth": scene.domain.depth})
     sample = TimeInterval(scene.gauges.interval if scene.gauges else 0.01)
-    sim.callbacks["finite"] = FiniteCheck(IterationInterval(10), scene.time.dt_min)
+    sim.callbacks["watchdog"] = Watchdog(IterationInterval(10), scene.time.dt_min, outdir)
     sim.callbacks["diagnostics"] = Diagnostics(series, replace(sample))
     if scene.gauges is not None:
         sim.callbacks["gauges"] = GaugeSampler(scene.gauges.x, series, replace(sample))

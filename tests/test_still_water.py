@@ -16,7 +16,6 @@ from sphwave.probes import Interpolator
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 
-
 # The seed's physics (laminar viscosity only) and the same with Monaghan's artificial
 # viscosity (alpha = 0.01) added, as DualSPHysics runs still water.
 PHYSICS = {"laminar": "laminar", "laminar+artificial": "laminar+artificial"}

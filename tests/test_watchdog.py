@@ -1,0 +1,39 @@
+"""A run that goes bad stops with a clear message and leaves its last good state."""
+
+import pytest
+
+from sphwave.callbacks import InstabilityError
+from sphwave.io.vtu import read_vtu
+from sphwave.run import make_simulation
+from sphwave.scene import scene_from_dict
+
+
+def test_absurd_time_step_is_caught(tmp_path):
+    scene = scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.04},
+                             "wavemaker": {"height": 0.03}, "time": {"end": 5.0},
+                             "output": {"interval": 0.5}})
+    sim = make_simulation(scene, tmp_path, progress=False)
+    stable = sim.solver.stable_dt
+    sim.solver.stable_dt = lambda: 40.0 * stable()  # 40 x the CFL limit
+    with pytest.raises(InstabilityError) as err:
+        sim.run()
+    msg = str(err.value)
+    assert "at step" in msg and "t = " in msg and "particle id" in msg
+    assert "last_good_state.vtu" in msg
+    snap = read_vtu(tmp_path / "last_good_state.vtu")
+    assert snap.time < sim.t and snap.pos.shape[0] == sim.solver.particles.n
+    # nothing already written is lost: the series and the PVD are complete files
+    assert (tmp_path / "timeseries.h5").exists() and (tmp_path / "particles.pvd").exists()
+
+
+def test_cli_reports_instability(tmp_path, capsys, monkeypatch):
+    from sphwave import cli
+    from sphwave.solver import Solver
+
+    original = Solver.stable_dt
+    monkeypatch.setattr(Solver, "stable_dt", lambda self: 40.0 * original(self))
+    case = tmp_path / "c.toml"
+    case.write_text('[domain]\nlength = 1.0\n[resolution]\ndp = 0.04\n[wavemaker]\n'
+                    'height = 0.03\n[time]\nend = 5.0\n')
+    assert cli.main(["run", str(case), "-o", str(tmp_path / "o"), "-q"]) == 3
+    assert "run stopped" in capsys.readouterr().err
