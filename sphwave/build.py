@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import math
 
-from sphwave.geometry import build_flume
+from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
+from sphwave.particles import Particles
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
@@ -34,17 +35,25 @@ def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
     return Effects(laminar, artificial, diffusion, xsph, dfilter)
 
 
-def build_solver(scene: Scene) -> Solver:
+def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:
+    """The particles, the flume's solids and the EOS of a scene (no solver)."""
     d, res, fl = scene.domain, scene.resolution, scene.fluid
-    h = res.coefh * res.dp
-    c0 = sound_speed(scene)
-    eos = TaitEOS(fl.rho0, c0, fl.gamma)
+    eos = TaitEOS(fl.rho0, sound_speed(scene), fl.gamma)
     plate = None
     if scene.plate is not None:
         pl = scene.plate
         plate = (pl.start, pl.length, pl.z_bottom(d.depth), pl.z_top(d.depth))
+    column = scene.column.width if scene.column is not None else None
     particles, flume = build_flume(d.length, d.height, d.depth, res.dp, res.coefh, eos,
-                                   fl.gravity, plate)
+                                   fl.gravity, plate, column)
+    return particles, flume, eos
+
+
+def build_solver(scene: Scene) -> Solver:
+    d, res, fl = scene.domain, scene.resolution, scene.fluid
+    h = res.coefh * res.dp
+    particles, flume, eos = build_geometry(scene)
+    c0 = eos.c0
     effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
     piston = None
     if scene.wavemaker is not None:

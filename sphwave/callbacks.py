@@ -16,7 +16,7 @@ from sphwave.probes import Interpolator
 def interpolator(solver) -> Interpolator:
     p = solver.particles
     return Interpolator(p.pos, p.rho, p.mass, p.kind, solver.kernel, solver.flume.plate,
-                        solver.flume.plate_box)
+                        solver.flume.plate_top())
 
 
 class GaugeSampler:

@@ -1,4 +1,4 @@
-"""Command line: `sphwave run | bench`."""
+"""Command line: `sphwave run | bench | gauges | render | validate | study`."""
 
 from __future__ import annotations
 
@@ -42,6 +42,73 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _gauges(args: argparse.Namespace) -> int:
+    from sphwave.postprocess import extract_gauges, write_gauges
+
+    if args.point and len(args.point) % 2:
+        raise SceneError(f"--point: expected X Z pairs, got {len(args.point)} numbers")
+    path = Path(args.output) if args.output else Path(args.outdir) / "gauges_post.csv"
+    if path.suffix.lower() not in (".csv", ".h5", ".hdf5"):
+        raise SceneError(f"-o {path}: the gauge file must end in .csv or .h5")
+    points = list(zip(args.point[::2], args.point[1::2], strict=True)) if args.point else []
+    result = extract_gauges(args.outdir, args.x, points)
+    write_gauges(result, path)
+    t = result["time"]
+    print(f"sphwave: {len(t)} snapshots (t = {t[0]:g} to {t[-1]:g} s), {len(args.x)} gauges, "
+          f"{len(points)} points, max |eta| = {abs(result['eta']).max():.4g} m -> {path}")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    from sphwave.postprocess import load_output
+    from sphwave.render import render_movie, render_snapshot
+
+    xlim = tuple(args.xlim) if args.xlim else None
+    if xlim and xlim[1] <= xlim[0]:
+        raise SceneError(f"--xlim {xlim[0]:g} {xlim[1]:g}: X1 must be > X0")
+    if args.movie:
+        if args.output and Path(args.output).suffix.lower() not in (".mp4", ".gif"):
+            raise SceneError(f"-o {args.output}: a movie must be .mp4 or .gif")
+        path = render_movie(args.outdir, args.field, args.output, xlim=xlim)
+        print(f"sphwave: movie -> {path}")
+        return 0
+    times: list[float | None] = [args.time]
+    if args.all:
+        if args.output:
+            raise SceneError("-o: not with --all (the images go to OUTDIR/images)")
+        times = [t for t, _ in load_output(args.outdir).entries]
+    for t in times:
+        path = render_snapshot(args.outdir, t, args.field, args.output, xlim=xlim)
+        print(f"sphwave: image -> {path}")
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from sphwave.analysis.validate import summary, write_validation
+
+    outdir = Path(args.outdir)
+    if not (outdir / "timeseries.h5").is_file() or not (outdir / "scene.resolved.toml").is_file():
+        raise SceneError(f"{outdir}: no timeseries.h5 / scene.resolved.toml (not a run?)")
+    metrics = write_validation(outdir)
+    print(summary(metrics))
+    print(f"wrote {outdir / 'validation.json'} and {outdir / 'gauges_vs_theory.png'}")
+    return 0
+
+
+def _study(args: argparse.Namespace) -> int:
+    from sphwave.study import plate_positions
+
+    overrides = list(args.overrides) + ([f"resolution.dp={args.dp}"] if args.dp else [])
+    scene = load_scene(args.case, overrides)
+    if scene.plate is None or scene.wavemaker is None:
+        raise SceneError(f"{args.case}: the study needs a [plate] and a [wavemaker] table")
+    outroot = Path(args.output) if args.output else Path("outputs") / f"study_{scene.name}"
+    rows = plate_positions(scene, outroot, args.positions, progress=not args.quiet)
+    print((outroot / "study.md").read_text())
+    print(f"wrote {outroot}/study.csv, study.md, study.json and the plots ({len(rows)} runs)")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sphwave", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -61,7 +128,45 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--steps", type=int, default=200)
     bench.add_argument("overrides", nargs="*", help="scene overrides")
     bench.set_defaults(func=_bench)
+
+    gauges = sub.add_parser("gauges", help="free-surface gauges and point probes from the VTUs")
+    gauges.add_argument("outdir", help="output directory of a run")
+    gauges.add_argument("--x", type=float, nargs="+", required=True, help="gauge positions (m)")
+    gauges.add_argument("--point", type=float, nargs="+", metavar="X Z", default=[],
+                        help="probe points as x z pairs (m): pressure and velocity")
+    gauges.add_argument("-o", "--output", help="CSV or .h5 file (default OUTDIR/gauges_post.csv)")
+    gauges.set_defaults(func=_gauges)
+
+    render = sub.add_parser("render", help="PNG of a snapshot (or all, or a movie) of a run")
+    render.add_argument("outdir", help="output directory of a run")
+    when = render.add_mutually_exclusive_group()
+    when.add_argument("--time", type=float, help="snapshot nearest this time (default: latest)")
+    when.add_argument("--all", action="store_true", help="one image per snapshot")
+    when.add_argument("--movie", action="store_true", help="mp4 (or gif) over all snapshots")
+    render.add_argument("--field", choices=["pressure", "velocity", "density"],
+                        default="pressure")
+    render.add_argument("-o", "--output", help="image or movie file")
+    render.add_argument("--xlim", type=float, nargs=2, metavar=("X0", "X1"), help="zoom (m)")
+    render.set_defaults(func=_render)
+    _add_analysis_commands(sub)
     return parser
+
+
+def _add_analysis_commands(sub) -> None:
+    validate = sub.add_parser("validate", help="compare a run's gauges with solitary theory")
+    validate.add_argument("outdir", help="a run's output directory")
+    validate.set_defaults(func=_validate)
+
+    study = sub.add_parser("study", help="parametric studies: plate-positions")
+    study.add_argument("which", choices=["plate-positions"])
+    study.add_argument("overrides", nargs="*", help="scene overrides")
+    study.add_argument("--case", default="cases/solitary_plate.toml")
+    study.add_argument("--dp", type=float, help="particle spacing (m), e.g. 0.01 for 20 ppd")
+    study.add_argument("--positions", nargs="+", default=["A", "B", "C", "D"],
+                       choices=["A", "B", "C", "D"])
+    study.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
+    study.add_argument("--quiet", "-q", action="store_true")
+    study.set_defaults(func=_study)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -34,6 +34,13 @@ class Flume:
     plate_box: tuple[float, float, float, float] | None = None  # x0, x1, z_bottom, z_top
     plate_faces: tuple[float, float] | None = None  # effective bottom and top faces (m)
 
+    def plate_top(self) -> tuple[float, float, float] | None:
+        """(x0, x1, z) of the plate's effective top face, where a surface search stops."""
+        if self.plate_box is None:
+            return None
+        half = 0.5 * self.dp
+        return self.plate_box[0] - half, self.plate_box[1] + half, self.plate_faces[1]
+
     def in_plate(self, pos: np.ndarray) -> np.ndarray:
         """Mask of points past the first layer of plate particles on either face (inside the
         plate, between its columns' centres)."""
@@ -59,8 +66,9 @@ def _hydrostatic(eos: TaitEOS, gravity: float, depth: float, z: np.ndarray) -> n
 def build_flume(length: float, height: float, depth: float, dp: float, coefh: float,
                 eos: TaitEOS, gravity: float,
                 plate: tuple[float, float, float, float] | None = None,
-                ) -> tuple[Particles, Flume]:
-    """Particles for a flume of the given size; `plate` is (start, length, z_bottom, z_top)."""
+                column: float | None = None) -> tuple[Particles, Flume]:
+    """Particles for a flume of the given size; `plate` is (start, length, z_bottom, z_top);
+    `column` (a width) keeps only the fluid with x < column (a dam-break column)."""
     layers = math.ceil(2.0 * coefh - 1e-9)
     ncol = round(length / dp)
     length = ncol * dp
@@ -77,7 +85,7 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
         p.mass = rho * dp * dp  # V = m / rho = dp^2: the lattice starts in equilibrium
         return p
 
-    fluid = solid(cols, rows, FLUID)
+    fluid = solid(cols if column is None else cols[cols < column], rows, FLUID)
     bed_x = np.concatenate([-outward[::-1], cols, length + outward])
     parts = [solid(bed_x, -outward, FIXED), solid(-outward, walls_z, MOVING),
              solid(length + outward, walls_z, FIXED)]

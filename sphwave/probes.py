@@ -107,7 +107,7 @@ class Interpolator:
 
     def __init__(self, pos: np.ndarray, rho: np.ndarray, mass: np.ndarray, kind: np.ndarray,
                  kernel: Kernel, plate: ThinPlate | None = None,
-                 plate_box: tuple[float, float, float, float] | None = None) -> None:
+                 plate_top: tuple[float, float, float] | None = None) -> None:
         fluid = np.flatnonzero(kind == FLUID)
         order = fluid[np.argsort(pos[fluid, 0], kind="stable")]
         self._order = order
@@ -116,15 +116,15 @@ class Interpolator:
         self.vol = np.ascontiguousarray(mass[order] / rho[order], dtype=np.float64)
         self.kernel = kernel
         self.plate = plate
-        self.plate_box = plate_box
+        self.plate_top = plate_top  # (x0, x1, z) of the plate's top face (Flume.plate_top)
 
     def free_surface(self, x: float) -> float:
         """Height z of the free surface above x (m). Over a plate, the search stops at its
         top face (a dry plate gives its top face)."""
         floor = 0.0
-        box = self.plate_box
-        if box is not None and box[0] - 0.5 * self.kernel.h <= x <= box[1] + 0.5 * self.kernel.h:
-            floor = box[3]
+        top = self.plate_top
+        if top is not None and top[0] <= x <= top[1]:
+            floor = top[2]
         reach = 2.0 * self.kernel.h
         lo, hi = np.searchsorted(self.xs, [x - reach, x + reach])
         if hi <= lo:

@@ -230,6 +230,14 @@ class Plate:
 
 
 @dataclass(frozen=True)
+class Column:
+    """A water column of ``width`` [m] against the left wall instead of a full flume (dam
+    break); its height is ``domain.depth``."""
+
+    width: float = _float(0.5, "> 0")
+
+
+@dataclass(frozen=True)
 class Gauges:
     """Wave gauges at positions ``x`` [m], sampled every ``interval`` [s]."""
 
@@ -261,6 +269,7 @@ class Scene:
     wavemaker: Wavemaker | None = field(default=None, metadata={"section": Wavemaker})
     plate: Plate | None = field(default=None, metadata={"section": Plate})
     gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
+    column: Column | None = field(default=None, metadata={"section": Column})
 
 
 # --- conversion
@@ -293,6 +302,9 @@ def _build(cls: type, section: str, raw: Any) -> Any:
 def _cross_check(s: Scene) -> None:
     """Constraints that involve more than one key."""
     d, dp = s.domain, s.resolution.dp
+    if s.column is not None and s.column.width > d.length:
+        raise _invalid("column.width", s.column.width,
+                       f"must be <= domain.length ({d.length:g})")
     if d.depth >= d.height:
         raise _invalid(
             "domain.depth", d.depth, f"must be < domain.height ({d.height:g})"

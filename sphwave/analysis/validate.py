@@ -49,16 +49,57 @@ def gauge_metrics(outdir: str | Path) -> dict:
         })
     times = np.array([gi["crest_time"] for gi in gauges])
     c_meas = celerity(x, times) if len(x) > 1 else float("nan")
-    return {
+    travel = float(times[-1] - times[0]) if len(x) > 1 else float("nan")
+    metrics = {
         "scene": scene.name, "dp": scene.resolution.dp,
         "particles_per_depth": depth / scene.resolution.dp, "H": height, "h": depth,
         "gauges": gauges, "celerity": c_meas, "celerity_first_order": c1,
+        "travel_time_first_to_last": travel,
+        "celerity_first_to_last": float((x[-1] - x[0]) / travel) if len(x) > 1 else travel,
         "celerity_grimshaw": grimshaw_celerity(height, depth, g),
         "celerity_error_first_order": c_meas / c1 - 1.0,
     }
+    metrics["celerity_first_to_last_error"] = metrics["celerity_first_to_last"] / c1 - 1.0
+    return metrics
+
+
+def seed_comparison(outdir: str | Path, metrics: dict) -> dict | None:
+    """For the seed's plate scene at a lettered position: its Table 2 next to ours."""
+    from sphwave.study import read_seed_table
+
+    scene = load_scene(Path(outdir) / "scene.resolved.toml")
+    if scene.plate is None or not isinstance(scene.plate.position, str):
+        return None
+    seed = read_seed_table()[scene.plate.position]
+    names = ("I", "II", "III")
+    return {f"gauge_{n}": {"ours_H_over_h": g["H_over_h"],
+                           "seed_H_over_h": seed[f"max_H_over_h_gauge_{n}"]}
+            for n, g in zip(names, metrics["gauges"], strict=False)}
 
 
 def write_validation(outdir: str | Path) -> dict:
+    """validation.json and gauges_vs_theory.png in outdir; returns the metrics."""
+    from sphwave.analysis.plots import plot_gauges_vs_theory
+
     metrics = gauge_metrics(outdir)
+    seed = seed_comparison(outdir, metrics)
+    if seed is not None:
+        metrics["seed_table_2"] = seed
     (Path(outdir) / "validation.json").write_text(json.dumps(metrics, indent=2))
+    plot_gauges_vs_theory(outdir, metrics, Path(outdir) / "gauges_vs_theory.png")
     return metrics
+
+
+def summary(metrics: dict) -> str:
+    """A few lines for the terminal."""
+    lines = [f"{metrics['scene']}: dp = {metrics['dp']:g} m "
+             f"({metrics['particles_per_depth']:g} particles per depth), H/h = "
+             f"{metrics['H'] / metrics['h']:.3g}"]
+    for g in metrics["gauges"]:
+        lines.append(f"  x = {g['x']:5.2f} m: crest {g['crest_height_over_H']:.3f} H at t = "
+                     f"{g['crest_time']:.3f} s; shape error {g['shape_error_first_order']:.3f} "
+                     f"(sech^2), {g['shape_error_grimshaw']:.3f} (Grimshaw)")
+    lines.append(f"  celerity {metrics['celerity_first_to_last']:.4f} m/s between the first and "
+                 f"last gauge, theory {metrics['celerity_first_order']:.4f} m/s "
+                 f"({100 * metrics['celerity_first_to_last_error']:+.2f} %)")
+    return "\n".join(lines)

@@ -1,0 +1,150 @@
+"""Post-processing of a run's output directory: gauges and probes from the VTU snapshots.
+
+    out = load_output("outputs/solitary_plate")
+    g = extract_gauges(out.directory, x=[6, 10, 14], points=[(10.0, 0.05)])
+    write_gauges(g, "gauges_post.csv")
+
+The interpolation is the run's own (probes.Interpolator with the run's kernel, thin-plate
+visibility and plate box), so gauges taken from the files match the in-run ones at the same
+times to round-off.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import meshio
+import numpy as np
+
+from sphwave.build import build_geometry
+from sphwave.geometry import Flume
+from sphwave.io.vtu import Snapshot, read_pvd, read_vtu
+from sphwave.kernels import Kernel, make_kernel
+from sphwave.probes import Interpolator
+from sphwave.scene import Scene, SceneError, load_scene
+
+UNITS = {"time": "s", "x": "m", "eta": "m", "points": "m", "pressure": "Pa",
+         "velocity_x": "m/s", "velocity_z": "m/s"}
+_POINT_COLUMNS = {"pressure": "p", "velocity_x": "u", "velocity_z": "w"}
+
+
+@dataclass(frozen=True)
+class Output:
+    """A run's output directory: its scene, kernel, solids and snapshot list."""
+
+    directory: Path
+    scene: Scene
+    kernel: Kernel
+    flume: Flume  # plate visibility (flume.plate), plate_box and plate_faces as in the run
+    entries: list[tuple[float, Path]]  # (time, VTU path), in time order
+
+    @property
+    def times(self) -> np.ndarray:
+        return np.array([t for t, _ in self.entries])
+
+    def snapshot(self, index: int) -> Snapshot:
+        """The snapshot entries[index], read from its VTU file."""
+        path = self.entries[index][1]
+        try:
+            return read_vtu(path)
+        except (OSError, meshio.ReadError) as err:
+            raise SceneError(f"{path}: cannot read snapshot ({err})") from None
+
+    def nearest(self, time: float | None) -> int:
+        """Index of the snapshot nearest `time` (the latest for None)."""
+        if time is None:
+            return len(self.entries) - 1
+        return int(np.argmin(np.abs(self.times - time)))
+
+
+def load_output(outdir: str | Path) -> Output:
+    """Open an output directory (SceneError if it is not one). The flume is rebuilt as the
+    run built it (build.build_solver), without building the solver."""
+    outdir = Path(outdir)
+    pvd, resolved = outdir / "particles.pvd", outdir / "scene.resolved.toml"
+    if not outdir.is_dir():
+        raise SceneError(f"{outdir}: no such output directory")
+    for path in (pvd, resolved):
+        if not path.is_file():
+            raise SceneError(f"{outdir}: no {path.name} (not a sphwave output directory?)")
+    scene = load_scene(resolved)
+    entries = read_pvd(pvd)
+    if not entries:
+        raise SceneError(f"{pvd}: lists no snapshots")
+    _, flume, _ = build_geometry(scene)
+    res = scene.resolution
+    kernel = make_kernel(scene.physics.kernel, res.coefh * res.dp)
+    return Output(outdir, scene, kernel, flume, entries)
+
+
+def interpolator_for(output: Output, snapshot: Snapshot) -> Interpolator:
+    """The run's interpolator over a snapshot; SceneError if the snapshot was written with
+    another kernel than the scene's (a scene.resolved.toml edited after the run)."""
+    fd, k = snapshot.field_data, output.kernel
+    h, kind = fd.get("smoothing_length", k.h), fd.get("kernel", float(k.kind))
+    if not math.isclose(h, k.h, rel_tol=1e-9) or int(kind) != k.kind:
+        raise SceneError(f"snapshot at t = {snapshot.time:g} s has kernel {int(kind)}, h = {h:g};"
+                         f" the scene gives kernel {k.kind}, h = {k.h:g}")
+    return Interpolator(snapshot.pos, snapshot.rho, snapshot.mass, snapshot.kind, k,
+                        output.flume.plate, output.flume.plate_top())
+
+
+def extract_gauges(outdir: str | Path, x: Sequence[float],
+                   points: Sequence[tuple[float, float]] = ()) -> dict[str, np.ndarray]:
+    """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth;
+    with points ((x, z) pairs) also points (n_p, 2) and the interpolated pressure,
+    velocity_x and velocity_z (n_t, n_p). Units in UNITS."""
+    out = load_output(outdir)
+    xs = np.asarray(x, dtype=np.float64).reshape(-1)
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    n_t, n_p = len(out.entries), len(pts)
+    result = {"time": out.times, "x": xs, "eta": np.empty((n_t, xs.size))}
+    if n_p:
+        result["points"] = pts
+        result |= {key: np.empty((n_t, n_p)) for key in _POINT_COLUMNS}
+    for i in range(n_t):
+        snap = out.snapshot(i)
+        interp = interpolator_for(out, snap)
+        result["eta"][i] = [interp.free_surface(float(xi)) - out.flume.depth for xi in xs]
+        if n_p:
+            for key, values in (("pressure", snap.pressure), ("velocity_x", snap.vel[:, 0]),
+                                ("velocity_z", snap.vel[:, 1])):
+                result[key][i] = interp.field(values, pts[:, 0], pts[:, 1])
+    return result
+
+
+def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]:
+    """CSV column names (time, eta_x6, p_x10_z0.1, u_..., w_...) and the (n_t, n) table."""
+    names = ["time", *(f"eta_x{xi:g}" for xi in result["x"])]
+    cols = [result["time"][:, None], result["eta"]]
+    for key, short in _POINT_COLUMNS.items():
+        if key in result:
+            names += [f"{short}_x{px:g}_z{pz:g}" for px, pz in result["points"]]
+            cols.append(result[key])
+    return names, np.hstack(cols)
+
+
+def write_gauges(result: dict[str, np.ndarray], path: str | Path) -> Path:
+    """Write `result` (extract_gauges) as .csv (one row per time) or .h5 (one dataset per
+    key, with a units attribute), chosen by the suffix."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".csv", ".h5", ".hdf5"):
+        raise ValueError(f"{path}: unknown gauge file type {path.suffix!r}; use .csv or .h5")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if suffix == ".csv":
+        names, table = gauge_columns(result)
+        with path.open("w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(names)
+            writer.writerows([[f"{v:.12g}" for v in row] for row in table])
+        return path
+    with h5py.File(path, "w") as f:
+        for key, value in result.items():
+            f.create_dataset(key, data=value).attrs["units"] = UNITS.get(key, "")
+    return path
