@@ -14,7 +14,7 @@ from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscos
 from sphwave.physics.xsph import XSPH
 from sphwave.scene import Scene
 from sphwave.solver import Effects, Solver
-from sphwave.wavemaker import GoringPiston
+from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
 
 def sound_speed(scene: Scene) -> float:
@@ -56,8 +56,10 @@ def build_solver(scene: Scene) -> Solver:
     c0 = eos.c0
     effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
     piston = None
-    if scene.wavemaker is not None:
-        wm = scene.wavemaker
+    wm = scene.wavemaker
+    if wm is not None and wm.kind == "goring_piston":
         piston = GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
+    elif wm is not None and wm.kind == "impulsive":
+        piston = ImpulsivePiston(wm.speed, wm.duration, d.depth)
     return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, fl.gravity,
                   effects, scene.time.cfl, piston)

@@ -54,7 +54,7 @@ class Diagnostics:
         m, v, rho = p.mass[f], p.vel[f], p.rho[f]
         speed2 = (v * v).sum(axis=1)
         row = {
-            "time": s.t, "dt": s.dt, "mass": m.sum(),
+            "time": s.t, "dt": s.dt, "mass": math.fsum(m),  # exact, whatever the order
             "kinetic_energy": 0.5 * (m * speed2).sum(),
             "potential_energy": (m * s.gravity * p.pos[f, 1]).sum(),
             "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
@@ -223,3 +223,38 @@ class PlateProbes:
         force = float(((below - above)[:-1]).sum() * s.flume.dp)
         self.series.append("plate", {"time": s.t, "pressure_above": above[-1],
                                      "pressure_below": below[-1], "force_z": force}, self.UNITS)
+
+
+class EnergyBudget:
+    """Work done by the piston against the fluid, W = int F_x u_p dt, beside the fluid's
+    kinetic and potential energy -> /energy. F_x per unit width is the pressure integrated up
+    the piston face, interpolated (first-order MLS) half a spacing in front of it; W is
+    accumulated by the trapezoidal rule. Whatever W - (dKE + dPE) is left is dissipated."""
+
+    UNITS = {"time": "s", "kinetic": "J/m", "potential": "J/m", "piston_work": "J/m",
+             "piston_force": "N/m"}
+
+    def __init__(self, series: TimeSeriesFile, schedule) -> None:
+        self.series = series
+        self.schedule = schedule
+        self._last = None  # (t, F u)
+        self.work = 0.0
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        p = s.particles
+        dp = s.flume.dp
+        zs = dp * (0.5 + np.arange(round(s.flume.height / dp)))
+        face = s.piston_x() + 0.5 * dp  # the piston's first layer sits at X(t) - dp/2
+        press = np.nan_to_num(interpolator(s).field(s.press, np.full_like(zs, face), zs))
+        force = float(np.clip(press, 0.0, None).sum() * dp)  # no suction on a free surface
+        power = force * (s.piston.velocity(s.t) if s.piston else 0.0)
+        if self._last is not None:
+            self.work += 0.5 * (power + self._last[1]) * (s.t - self._last[0])
+        self._last = (s.t, power)
+        f = p.kind == FLUID
+        m = p.mass[f]
+        row = {"time": s.t, "kinetic": 0.5 * float((m * (p.vel[f] ** 2).sum(axis=1)).sum()),
+               "potential": float((m * s.gravity * p.pos[f, 1]).sum()),
+               "piston_work": self.work, "piston_force": force}
+        self.series.append("energy", row, self.UNITS)

@@ -9,7 +9,14 @@ from dataclasses import replace
 from pathlib import Path
 
 from sphwave.build import build_solver
-from sphwave.callbacks import Diagnostics, GaugeSampler, PlateProbes, Progress, Watchdog
+from sphwave.callbacks import (
+    Diagnostics,
+    EnergyBudget,
+    GaugeSampler,
+    PlateProbes,
+    Progress,
+    Watchdog,
+)
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.scene import Scene, write_resolved
 from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
@@ -36,6 +43,8 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     if scene.plate is not None:  # pressures at the plate's middle (gauge II in the seed)
         middle = scene.plate.start + 0.5 * scene.plate.length
         sim.callbacks["plate"] = PlateProbes(solver, series, replace(sample), middle)
+    if solver.piston is not None:
+        sim.callbacks["energy"] = EnergyBudget(series, IterationInterval(5))
     if progress:
         sim.callbacks["progress"] = Progress(WallTimeInterval(1.0))
     if scene.output.vtu:

@@ -202,9 +202,11 @@ class Time:
 class Wavemaker:
     """Piston wavemaker generating a solitary wave of ``height`` [m]."""
 
-    kind: str = _choice("goring_piston", "goring_piston", "none")
+    kind: str = _choice("goring_piston", "goring_piston", "impulsive", "none")
     height: float = _float(0.024, "> 0")
     klambda: float = _float(3.8, "> 0")
+    speed: float = _float(0.2, "> 0")  # impulsive: piston speed [m/s] from t = 0 ...
+    duration: float = _float(1.0, "> 0")  # ... for this long [s]
 
 
 @dataclass(frozen=True)

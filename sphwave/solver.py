@@ -19,7 +19,7 @@ from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
 from sphwave.physics.plate import ThinPlate
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.wavemaker import GoringPiston
+from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
 
 class Effects(NamedTuple):
@@ -44,7 +44,7 @@ class Solver:
     gravity: float
     effects: Effects
     cfl: float
-    piston: GoringPiston | None = None
+    piston: GoringPiston | ImpulsivePiston | None = None
     t: float = 0.0
     steps: int = 0
     dt: float = 0.0

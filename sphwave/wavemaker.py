@@ -69,3 +69,29 @@ class GoringPiston:
         """dX/dt = c eta / (h + eta)."""
         eta = self.surface(t)
         return self.celerity * eta / (self.depth + eta)
+
+
+@dataclass(frozen=True)
+class ImpulsivePiston:
+    """A piston that starts at full speed with no ramp: u = speed for 0 <= t < duration,
+    then at rest (a hard case: an impulsive start sends a pressure wave through the fluid)."""
+
+    speed: float  # m/s
+    duration: float  # s
+    depth: float = 0.0
+
+    @property
+    def stroke(self) -> float:
+        return self.speed * self.duration
+
+    def position(self, t: float) -> float:
+        return self.speed * min(max(t, 0.0), self.duration)
+
+    def velocity(self, t: float) -> float:
+        return self.speed if 0.0 <= t < self.duration else 0.0
+
+    def surface(self, t: float) -> float:
+        """Elevation at the paddle by long-wave theory, eta = h u / (c - u), c = sqrt(g h)."""
+        u = self.velocity(t)
+        c = math.sqrt(9.81 * self.depth) if self.depth > 0 else math.inf
+        return self.depth * u / (c - u) if u < c else float("nan")

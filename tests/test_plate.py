@@ -1,5 +1,7 @@
 """A thin plate acts as a wall: hydrostatic pressure on both faces, buoyancy, no crossing."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -85,11 +87,11 @@ def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
     scene = plate_scene(position, wave=True, end=4.0)
     sim = make_simulation(scene, tmp_path, progress=False)
     p = sim.solver.particles
-    mass0 = p.mass[p.kind == FLUID].sum()
+    mass0 = math.fsum(p.mass[p.kind == FLUID])
     before = side_of_plate(sim) if sim.solver.flume.plate is not None else {}
     sim.run()
     p = sim.solver.particles
-    assert p.mass[p.kind == FLUID].sum() == mass0
+    assert math.fsum(p.mass[p.kind == FLUID]) == mass0
     assert inside_plate(sim) == 0
     after = side_of_plate(sim) if before else {}
     assert all(after.get(pid, s) == s for pid, s in before.items())

@@ -28,7 +28,7 @@ def tank(request, tmp_path_factory):
                              "physics": {"viscosity": PHYSICS[request.param]},
                              "output": {"interval": 1.0, "vtu": False}})
     sim = make_simulation(scene, tmp_path_factory.mktemp("still"), progress=False)
-    mass0 = sim.solver.particles.mass[sim.solver.particles.kind == FLUID].sum()
+    mass0 = math.fsum(sim.solver.particles.mass[sim.solver.particles.kind == FLUID])
     speeds = []
     sim.callbacks["speed"] = _SpeedLog(speeds)
     sim.run()
@@ -53,7 +53,7 @@ def test_no_particle_leaves_and_mass_is_exact(tank):
     p = sim.solver.particles
     f = p.kind == FLUID
     assert not sim.solver.flume.outside(p.pos[f]).any()
-    assert p.mass[f].sum() == mass0
+    assert math.fsum(p.mass[f]) == mass0
 
 
 def test_bed_pressure_is_hydrostatic(tank):

@@ -1,0 +1,184 @@
+"""Hard cases stay numerically stable (short versions here; full ones marked slow).
+
+Invariants checked in every case: no NaN/Inf, mass exactly conserved, no fluid particle out of
+the tank or inside a solid (the watchdog also checks these every 10 steps and would stop the
+run), density within a stated band, energy bounded - and where a piston moves, the energy
+budget: the work it did equals the fluid's gain in kinetic + potential energy plus what was
+dissipated, with the dissipated share in [0, stated maximum].
+"""
+
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from sphwave.callbacks import InstabilityError
+from sphwave.particles import FLUID
+from sphwave.run import make_simulation
+from sphwave.scene import load_scene, scene_from_dict
+from sphwave.schedules import TimeInterval
+
+CASES = Path(__file__).parents[1] / "cases"
+A, G = 0.146, 9.81  # dam-break column width (m), gravity
+
+
+def run(scene, outdir, extra=None):
+    sim = make_simulation(scene, outdir, progress=False)
+    p = sim.solver.particles
+    mass0 = math.fsum(p.mass[p.kind == FLUID])
+    for name, cb in (extra or {}).items():
+        sim.callbacks[name] = cb
+    sim.run()
+    return sim, mass0
+
+
+def assert_invariants(sim, mass0, outdir, rho_band):
+    s = sim.solver
+    p = s.particles
+    f = p.kind == FLUID
+    assert np.isfinite(p.pos).all() and np.isfinite(p.vel).all() and np.isfinite(p.rho).all()
+    assert math.fsum(p.mass[f]) == mass0
+    assert not s.flume.outside(p.pos[f], s.piston_x()).any()
+    assert not s.flume.in_plate(p.pos[f]).any()
+    with h5py.File(Path(outdir) / "timeseries.h5") as h5:
+        rho_min, rho_max = h5["diagnostics/rho_min"][:], h5["diagnostics/rho_max"][:]
+        energy = h5["diagnostics/kinetic_energy"][:] + h5["diagnostics/potential_energy"][:]
+        work = h5["energy/piston_work"][:] if "energy" in h5 else np.zeros(1)
+    rho0 = s.eos.rho0
+    assert rho_min.min() > rho0 * (1 - rho_band) and rho_max.max() < rho0 * (1 + rho_band)
+    return energy, work
+
+
+def assert_energy_budget(energy, work, max_dissipated):
+    """0 <= dissipated = W - dE <= max_dissipated * W, with a slack of 2 % of W for the
+    trapezoidal work and the neglected elastic (compression) energy."""
+    w, de = work[-1], energy[-1] - energy[0]
+    assert w > 0
+    dissipated = w - de
+    assert -0.02 * w <= dissipated <= max_dissipated * w, (w, de)
+
+
+class FrontTracker:
+    """Dam-break front: the leading fluid particle's x plus dp/2 (its own extent)."""
+
+    def __init__(self):
+        self.schedule = TimeInterval(0.005)
+        self.rows = []
+
+    def __call__(self, sim):
+        p = sim.solver.particles
+        x = p.pos[p.kind == FLUID, 0].max() + 0.5 * sim.solver.flume.dp
+        self.rows.append((sim.t * np.sqrt(2 * G / A), x / A))
+
+
+def dam_break_data(t_max=3.0):
+    path = Path(__file__).parents[1] / "sphwave" / "data" / "dam_break_front.csv"
+    rows = [r.split(",") for r in path.read_text().splitlines() if r and r[0] != "#"][1:]
+    return [(s, float(t), float(z)) for s, t, z in rows if float(t) <= t_max]
+
+
+def check_dam_break_front(tracker, band):
+    """Z(T) within +-band of each experimental point with T <= 3. Band: 8 % - the front
+    of the leading particle is uncertain by dp/a (4-7 % at a/25-a/15), and the two data sets'
+    digitised points scatter by ~3 % about each other where they overlap."""
+    front = np.array(tracker.rows)
+    for source, t, z in dam_break_data():
+        if t < 0.5:  # the first instants depend on how the gate was removed
+            continue
+        ours = np.interp(t, front[:, 0], front[:, 1])
+        assert ours == pytest.approx(z, rel=band), (source, t, z, ours)
+
+
+def test_dam_break_front_short(tmp_path):
+    scene = load_scene(CASES / "dam_break.toml",
+                       ["resolution.dp=0.00973", "time.end=0.27", "output.vtu=false"])
+    tracker = FrontTracker()
+    sim, mass0 = run(scene, tmp_path, {"front": tracker})
+    energy, _ = assert_invariants(sim, mass0, tmp_path, rho_band=0.03)
+    assert energy.max() <= energy[0] * (1 + 1e-3)  # no energy from nowhere
+    check_dam_break_front(tracker, band=0.08)
+
+
+@pytest.mark.slow
+def test_dam_break_full(tmp_path):
+    """a/25, through the wall impact (T ~ 3.5) and the overturning jet to T = 9.8."""
+    tracker = FrontTracker()
+    scene = load_scene(CASES / "dam_break.toml")
+    sim, mass0 = run(scene, tmp_path, {"front": tracker})
+    energy, _ = assert_invariants(sim, mass0, tmp_path, rho_band=0.1)
+    assert energy.max() <= energy[0] * (1 + 1e-3)
+    check_dam_break_front(tracker, band=0.08)
+
+
+def steep_scene(length, plate_start, end, dp):
+    return scene_from_dict({
+        "name": "steep", "domain": {"length": length}, "resolution": {"dp": dp},
+        "wavemaker": {"height": 0.1}, "time": {"end": end},
+        "plate": {"position": "C", "start": plate_start, "length": 1.0},
+        "gauges": {"x": [plate_start - 0.5, plate_start + 0.5]},
+        "output": {"interval": 0.5, "vtu": False}})
+
+
+@pytest.mark.xfail(strict=True, raises=InstabilityError, reason=(
+    "open: at H/h = 0.5 a fluid particle works into the end of the one-particle-thick "
+    "plate at C (t = 1.84 s, x = 1.51 m) and the watchdog stops the run"))
+def test_steep_solitary_over_plate_c_short(tmp_path):
+    """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
+    sim, mass0 = run(steep_scene(4.0, 1.5, 3.5, 0.02), tmp_path)
+    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
+    assert_energy_budget(energy, work, max_dissipated=0.5)
+
+
+@pytest.mark.slow
+def test_steep_solitary_over_plate_c_full(tmp_path):
+    sim, mass0 = run(steep_scene(18.0, 8.0, 10.0, 0.01), tmp_path)
+    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
+    assert_energy_budget(energy, work, max_dissipated=0.5)
+
+
+def impulsive_scene(end, dp):
+    return scene_from_dict({
+        "name": "impulsive", "domain": {"length": 2.0}, "resolution": {"dp": dp},
+        "wavemaker": {"kind": "impulsive", "speed": 0.2, "duration": 0.5},
+        "time": {"end": end}, "output": {"interval": 0.5, "vtu": False}})
+
+
+def test_impulsive_piston_short(tmp_path):
+    """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
+    rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
+    sim, mass0 = run(impulsive_scene(1.5, 0.02), tmp_path)
+    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
+    assert_energy_budget(energy, work, max_dissipated=0.5)
+
+
+@pytest.mark.slow
+def test_impulsive_piston_full(tmp_path):
+    sim, mass0 = run(impulsive_scene(6.0, 0.01), tmp_path)
+    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
+    assert_energy_budget(energy, work, max_dissipated=0.5)
+
+
+@pytest.mark.slow
+def test_plate_at_free_surface_full(tmp_path):
+    """The seed's wave over the plate at D (top face at the still-water level): slamming on
+    the plate's edges, 10 particles per depth, to 13 s."""
+    scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
+    sim, mass0 = run(scene, tmp_path)
+    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
+    assert_energy_budget(energy, work, max_dissipated=0.5)
+
+
+@pytest.mark.slow
+def test_long_still_water_with_plate(tmp_path):
+    """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
+    sqrt(g h) after settling, no particle settling through the plate."""
+    scene = load_scene(CASES / "solitary_plate.toml",
+                       ["wavemaker.kind=none", "time.end=30", "output.vtu=false",
+                        "physics.viscosity=laminar+artificial"])
+    sim, mass0 = run(scene, tmp_path)
+    assert_invariants(sim, mass0, tmp_path, rho_band=0.02)
+    with h5py.File(tmp_path / "timeseries.h5") as h5:
+        t, vmax = h5["diagnostics/time"][:], h5["diagnostics/max_speed"][:]
+    assert vmax[t > 1.0].max() < 0.01 * np.sqrt(G * 0.2)
