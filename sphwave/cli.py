@@ -96,16 +96,32 @@ def _validate(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
+    overrides = list(args.overrides)
+    if overrides and overrides[0].endswith(".toml"):  # `study accuracy CASE.toml ...`
+        args.case = overrides.pop(0)
+    overrides += [f"resolution.dp={args.dp}"] if args.dp else []
+    scene = load_scene(args.case, overrides)
+    if args.which == "accuracy":
+        return _accuracy(args, scene)
     from sphwave.study import plate_positions
 
-    overrides = list(args.overrides) + ([f"resolution.dp={args.dp}"] if args.dp else [])
-    scene = load_scene(args.case, overrides)
     if scene.plate is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the study needs a [plate] and a [wavemaker] table")
     outroot = Path(args.output) if args.output else Path("outputs") / f"study_{scene.name}"
     rows = plate_positions(scene, outroot, args.positions, progress=not args.quiet)
     print((outroot / "study.md").read_text())
     print(f"wrote {outroot}/study.csv, study.md, study.json and the plots ({len(rows)} runs)")
+    return 0
+
+
+def _accuracy(args: argparse.Namespace, scene) -> int:
+    from sphwave.analysis.accuracy import accuracy_ladder
+
+    if scene.gauges is None or scene.wavemaker is None:
+        raise SceneError(f"{args.case}: the accuracy study needs [gauges] and a [wavemaker]")
+    outroot = Path(args.output) if args.output else Path("outputs") / f"accuracy_{scene.name}"
+    accuracy_ladder(scene, args.ppd, outroot, progress=not args.quiet)
+    print((outroot / "accuracy.md").read_text())
     return 0
 
 
@@ -157,11 +173,13 @@ def _add_analysis_commands(sub) -> None:
     validate.add_argument("outdir", help="a run's output directory")
     validate.set_defaults(func=_validate)
 
-    study = sub.add_parser("study", help="parametric studies: plate-positions")
-    study.add_argument("which", choices=["plate-positions"])
+    study = sub.add_parser("study", help="studies: plate-positions, accuracy (a ladder)")
+    study.add_argument("which", choices=["plate-positions", "accuracy"])
     study.add_argument("overrides", nargs="*", help="scene overrides")
     study.add_argument("--case", default="cases/solitary_plate.toml")
     study.add_argument("--dp", type=float, help="particle spacing (m), e.g. 0.01 for 20 ppd")
+    study.add_argument("--ppd", type=float, nargs="+", default=[10, 20],
+                       help="accuracy: particles per depth of each rung")
     study.add_argument("--positions", nargs="+", default=["A", "B", "C", "D"],
                        choices=["A", "B", "C", "D"])
     study.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
