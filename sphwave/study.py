@@ -11,7 +11,6 @@ beside ours for reference; they cannot be compared one to one without its normal
 from __future__ import annotations
 
 import csv
-import json
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -20,6 +19,7 @@ import h5py
 import numpy as np
 
 from sphwave.analysis.metrics import crest
+from sphwave.io.tables import write_table
 from sphwave.run import make_simulation
 from sphwave.scene import Scene
 
@@ -72,26 +72,8 @@ def plate_positions(base: Scene, outroot: Path, positions=POSITIONS, progress: b
             if key != "top_over_h":
                 row[f"seed_{key}"] = value
         rows.append(row)
-        _write_tables(rows, outroot)
+        write_table(rows, outroot, "study")
     from sphwave.analysis.plots import plot_plate_study
 
     plot_plate_study(outroot, [r["position"] for r in rows])
     return rows
-
-
-def _write_tables(rows: list[dict], outroot: Path) -> None:
-    keys = list(dict.fromkeys(k for r in rows for k in r))
-    with open(outroot / "study.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, keys)
-        w.writeheader()
-        w.writerows(rows)
-    (outroot / "study.json").write_text(json.dumps(rows, indent=2))
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(_fmt(r.get(k, "")) for k in keys) + " |" for r in rows]
-    (outroot / "study.md").write_text("\n".join(lines) + "\n")
-
-
-def _fmt(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.4g}"
-    return str(v)

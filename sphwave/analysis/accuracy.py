@@ -9,8 +9,6 @@ sech^2 shape), and the finest rung (self-convergence) for the plate's peak force
 
 from __future__ import annotations
 
-import csv
-import json
 import math
 import time
 from dataclasses import replace
@@ -20,6 +18,7 @@ import h5py
 import numpy as np
 
 from sphwave.analysis.validate import gauge_metrics
+from sphwave.io.tables import write_table
 from sphwave.run import make_simulation
 from sphwave.scene import Scene
 
@@ -67,20 +66,9 @@ def _finish(rows: list[dict], outroot: Path) -> None:
             ok = ec and ef and ec > 0 and ef > 0
             fine[f"order_{k}"] = (math.log(ec / ef) / math.log(fine["ppd"] / coarse["ppd"])
                                   if ok else float("nan"))
-    keys = list(dict.fromkeys(k for r in rows for k in r))
-    with open(outroot / "accuracy.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, keys)
-        w.writeheader()
-        w.writerows(rows)
-    (outroot / "accuracy.json").write_text(json.dumps(rows, indent=2))
-    shown = ["ppd", "particles", "wall_s", *errors]
-    lines = ["| " + " | ".join(shown) + " |", "|" + "---|" * len(shown)]
-    lines += ["| " + " | ".join(f"{r.get(k, float('nan')):.4g}" for k in shown) + " |"
-              for r in rows]
-    lines.append("")
-    lines.append("Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for the "
-                 "gauges; the finest rung for the plate's peak force.")
-    (outroot / "accuracy.md").write_text("\n".join(lines) + "\n")
+    write_table(rows, outroot, "accuracy", ["ppd", "particles", "wall_s", *errors],
+                "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for the "
+                "gauges; the finest rung for the plate's peak force.")
     _plot(rows, errors, outroot / "accuracy.png")
 
 
