@@ -86,9 +86,10 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
         return p
 
     fluid = solid(cols if column is None else cols[cols < column], rows, FLUID)
-    bed_x = np.concatenate([-outward[::-1], cols, length + outward])
-    # The piston reaches down into the bed (the boundary particles do not interact with each
-    # other, so the overlap costs nothing) so that no fluid slips under it as it moves.
+    bed_x = np.concatenate([cols, length + outward])
+    # The piston reaches down through the bed's depth and fills the corner itself, so that no
+    # fluid slips under it as it moves (boundary particles do not interact with each other,
+    # so passing over the bed costs nothing).
     piston_z = np.concatenate([-outward[::-1], walls_z])
     parts = [solid(bed_x, -outward, FIXED), solid(-outward, piston_z, MOVING),
              solid(length + outward, walls_z, FIXED)]
