@@ -70,12 +70,12 @@ def test_bed_pressure_is_hydrostatic(tank):
 def test_spurious_currents_stay_small(tank, request):
     """After the first 0.5 s of settling, the largest fluid speed stays below 1 % of
     sqrt(g h) (the issue's bar). With laminar viscosity alone (nu = 1e-6, Re ~ 1e5) nothing
-    damps the lattice's relaxation noise: measured 1.2-1.7 % of sqrt(g h) at 10 particles per
-    depth, at the corner where the surface meets the end wall; with alpha = 0.01 added,
-    0.6 %. The first is a known shortfall, kept visible as a strict xfail."""
+    damps the lattice's relaxation noise: measured 1.7 % of sqrt(g h) at 10 particles per
+    depth, in the bulk, at t = 4.9 s; with alpha = 0.01 added, 0.60 %. The first is a known
+    shortfall, kept visible as a strict xfail."""
     sim, _, speeds = tank
     if sim.solver.effects.artificial is None:
         request.applymarker(pytest.mark.xfail(
-            strict=True, reason="laminar-only still water: 1.2-1.7 % sqrt(gh) (README)"))
+            strict=True, reason="laminar-only still water: 1.7 % sqrt(gh) (README)"))
     late = speeds[speeds[:, 0] >= 0.5, 1]
     assert late.max() < 0.01 * math.sqrt(9.81 * 0.2)
