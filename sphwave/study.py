@@ -3,7 +3,8 @@ the maxima next to the seed's Tables 2 and 5.
 
 Normalisation (the seed does not define its own): pressure and force are the *wave* parts,
 the record minus its still-water value at t = 0, made non-dimensional as
-    p* = max(p - p0) / (rho0 g H),     F* = max(F_z - F_z0) / (rho0 g H L)
+    p* = max(p - p0) / (rho0 g H),     F* = max |F_z - F_z0| / (rho0 g H L)
+(maxima of a 0.1-s running mean; see `position_metrics`)
 with H the target wave height and L the plate length. The seed's Table 5 values are printed
 beside ours for reference; they cannot be compared one to one without its normalisation.
 """
@@ -11,6 +12,7 @@ beside ours for reference; they cannot be compared one to one without its normal
 from __future__ import annotations
 
 import csv
+import sys
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -19,6 +21,7 @@ import h5py
 import numpy as np
 
 from sphwave.analysis.metrics import crest
+from sphwave.callbacks import InstabilityError
 from sphwave.io.tables import write_table
 from sphwave.run import make_simulation
 from sphwave.scene import Scene
@@ -35,21 +38,35 @@ def read_seed_table(path: Path | None = None) -> dict[str, dict[str, float]]:
             for r in csv.DictReader(rows)}
 
 
-def position_metrics(outdir: Path, scene: Scene) -> dict[str, float]:
-    """Max H/h at each gauge, and max wave pressure and force (SI and non-dimensional)."""
+def running_mean(values: np.ndarray, n: int) -> np.ndarray:
+    """Centred running mean over n samples (shorter at the ends)."""
+    n = max(1, int(n))
+    k = np.ones(n)
+    return np.convolve(values, k, mode="same") / np.convolve(np.ones_like(values), k, "same")
+
+
+def position_metrics(outdir: Path, scene: Scene, window: float = 0.1) -> dict[str, float]:
+    """Max H/h at each gauge, and the peak wave pressure above the plate at gauge II and
+    peak |wave force| (SI and non-dimensional). WCSPH pressures carry particle-scale acoustic
+    noise, so the peaks are taken of a centred `window`-second running mean (the wave's own
+    time scale 2/(kc) is 0.9 s); the raw peaks are kept beside them."""
     depth, height = scene.domain.depth, scene.wavemaker.height
     rho_g = scene.fluid.rho0 * scene.fluid.gravity
     with h5py.File(outdir / "timeseries.h5") as f:
         t, eta = f["gauges/time"][:], f["gauges/eta"][:]
-        p_above = f["plate/pressure_above"][:]
-        force = f["plate/force_z"][:]
+        tp = f["plate/time"][:]
+        p_wave = f["plate/pressure_above"][:] - f["plate/pressure_above"][0]
+        f_wave = f["plate/force_z"][:] - f["plate/force_z"][0]
     out = {f"max_H_over_h_gauge_{name}": crest(t, eta[:, j]).height / depth
            for j, name in enumerate(("I", "II", "III")[: eta.shape[1]])}
-    dp_wave = float(np.max(p_above - p_above[0]))
-    df_wave = float(np.max(force - force[0]))
-    out.update({"max_wave_pressure_Pa": dp_wave, "max_wave_force_N_per_m": df_wave,
-                "max_nondim_pressure": dp_wave / (rho_g * height),
-                "max_nondim_force": df_wave / (rho_g * height * scene.plate.length)})
+    n = round(window / np.median(np.diff(tp))) if len(tp) > 1 else 1
+    p_peak = float(np.max(running_mean(p_wave, n)))
+    f_peak = float(np.max(np.abs(running_mean(f_wave, n))))
+    out.update({"max_wave_pressure_Pa": p_peak, "max_wave_force_N_per_m": f_peak,
+                "raw_max_wave_pressure_Pa": float(np.max(p_wave)),
+                "raw_max_abs_wave_force_N_per_m": float(np.max(np.abs(f_wave))),
+                "max_nondim_pressure": p_peak / (rho_g * height),
+                "max_nondim_force": f_peak / (rho_g * height * scene.plate.length)})
     return out
 
 
@@ -64,10 +81,16 @@ def plate_positions(base: Scene, outroot: Path, positions=POSITIONS, progress: b
         outdir = outroot / pos
         sim = make_simulation(scene, outdir, progress=progress)
         start = time.perf_counter()
-        sim.run()
         row = {"position": pos, "particles_per_depth": scene.domain.depth / scene.resolution.dp,
-               "particles": sim.solver.particles.n, "wall_s": time.perf_counter() - start,
-               **position_metrics(outdir, scene)}
+               "particles": sim.solver.particles.n}
+        try:
+            sim.run()
+            row["status"] = "ok"
+        except InstabilityError as err:  # keep going; the table says where it stopped
+            row["status"] = f"stopped at t = {sim.t:.3g} s"
+            print(f"sphwave: position {pos}: {err}", file=sys.stderr)
+        row["wall_s"] = time.perf_counter() - start
+        row.update(position_metrics(outdir, scene))
         for key, value in seed.get(pos, {}).items():
             if key != "top_over_h":
                 row[f"seed_{key}"] = value
