@@ -128,7 +128,9 @@ def _plate(plate, cols, rows, dp, layers, solid):
     below = rows[rows < removed[0]]
     bottom_first = (below[-1] if below.size else 0.0) + dp
     bottoms = bottom_first + dp * np.arange(layers)
-    thin = ThinPlate(box[0] - 0.5 * dp, box[1] + 0.5 * dp, 0.5 * (top_first + bottom_first))
+    eps = 1e-6 * dp
+    thin = ThinPlate(box[0] - 0.5 * dp, box[1] + 0.5 * dp, 0.5 * (top_first + bottom_first),
+                     bottom_first - eps, top_first + eps)
     faces = (bottom_first - 0.5 * dp, top_first + 0.5 * dp)
     return thin, box, faces, removed, [solid(xs, tops, PLATE_TOP),
                                        solid(xs, bottoms, PLATE_BOTTOM)]
