@@ -95,7 +95,7 @@ def plate_positions(base: Scene, outroot: Path, positions=POSITIONS, progress: b
             if key != "top_over_h":
                 row[f"seed_{key}"] = value
         rows.append(row)
-        write_table(rows, outroot, "study")
+        write_table(sorted(rows, key=lambda r: str(r["position"])), outroot, "study")
     from sphwave.analysis.plots import plot_plate_study
 
     plot_plate_study(outroot, [r["position"] for r in rows])
