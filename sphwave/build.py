@@ -10,6 +10,7 @@ from sphwave.particles import Particles
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
+from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
 from sphwave.scene import Scene
@@ -55,6 +56,9 @@ def build_solver(scene: Scene) -> Solver:
     particles, flume, eos = build_geometry(scene)
     c0 = eos.c0
     effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
+    if flume.plate is not None and scene.physics.plate_repulsion == "lennard_jones":
+        strength = 5.0 * fl.gravity * d.depth
+        effects = effects._replace(repulsion=LennardJonesRepulsion(res.dp, strength))
     piston = None
     wm = scene.wavemaker
     if wm is not None and wm.kind == "goring_piston":

@@ -17,9 +17,10 @@ from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
 from sphwave.neighbors import row_range
-from sphwave.particles import FLUID
+from sphwave.particles import FLUID, PLATE_TOP
 from sphwave.physics.diffusion import molteni_colagrossi_term
 from sphwave.physics.plate import visible
+from sphwave.physics.repulsion import repulsion_factor
 from sphwave.physics.viscosity import artificial_factor, laminar_factor
 from sphwave.physics.xsph import xsph_factor
 
@@ -29,7 +30,7 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
 def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
-                  gravity, laminar, artificial, diffusion, xsph, plate,
+                  gravity, laminar, artificial, diffusion, xsph, plate, repulsion,
                   acc, drho, xsph_vel, visc_rate):
     """Fill acc (n,2), drho (n), xsph_vel (n,2) and visc_rate (n): the largest
     |h v_ab . r_ab / (r^2 + eta^2)| of each particle, for the time-step rule."""
@@ -91,6 +92,10 @@ def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, ke
                     pf += artificial_factor(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
                 ax += pf * gx
                 az += pf * gz
+                if repulsion is not None and kind[b] >= PLATE_TOP:
+                    rf = repulsion_factor(repulsion, r2)
+                    ax += rf * dx
+                    az += rf * dz
                 if laminar is not None:
                     lf = laminar_factor(laminar, mb, rho_a, rho_b, dx * gx + dz * gz, r2eta)
                     ax += lf * du

@@ -80,7 +80,10 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
 
     def solid(xs: np.ndarray, zs: np.ndarray, kind: int) -> Particles:
         x, z = np.meshgrid(xs, zs, indexing="ij")
-        rho = _hydrostatic(eos, gravity, depth, z.ravel())
+        if kind in (PLATE_TOP, PLATE_BOTTOM):  # extrapolated above the water: see _plate
+            rho = eos.density_at_pressure(eos.rho0 * gravity * (depth - z.ravel()))
+        else:
+            rho = _hydrostatic(eos, gravity, depth, z.ravel())
         p = block(xs, zs, kind, rho, 0.0)
         p.mass = rho * dp * dp  # V = m / rho = dp^2: the lattice starts in equilibrium
         return p
@@ -109,7 +112,15 @@ def _plate(plate, cols, rows, dp, layers, solid):
     least the one nearest its middle) are removed; each face's first layer of boundary
     particles sits dp from the nearest remaining fluid row, so the effective faces lie
     within dp/2 of the nominal ones. Returns the thin-plate test (None for a plate on the
-    bed), the nominal box, the effective faces, the removed rows and the particles."""
+    bed), the nominal box, the effective faces, the removed rows and the particles.
+
+    Each side's set (see physics/plate.py) holds the plate's own rows and `layers - 1`
+    rows of ghosts beyond the other face, which stand in for the fluid the plate hides from
+    the fluid over (or under) it. They start at the hydrostatic pressure of the fluid they
+    stand beside, extrapolated (negative) above the still water, and are not clamped at rho0
+    (integrate.py): at a plate in the surface (D), ghosts held at p = 0 above the water push
+    the fluid under the plate down and drive a circulation under its ends (8 % of sqrt(g h)
+    within 1 s of still water, measured)."""
     start, length, zb, zt = plate
     eps = 1e-9 * dp
     xs = cols[(cols >= start - eps) & (cols <= start + length + eps)]
@@ -121,16 +132,18 @@ def _plate(plate, cols, rows, dp, layers, solid):
         removed = rows[[np.argmin(np.abs(rows - 0.5 * (zb + zt)))]]
     above = rows[rows > removed[-1]]
     top_first = (above[0] if above.size else removed[-1] + dp) - dp
-    tops = top_first - dp * np.arange(layers)
     if zb <= eps:  # resting on the bed: a solid step, no fluid below it, no thin-plate test
         zs = np.arange(top_first, -0.5 * dp, -dp)
         return None, box, (0.0, top_first + 0.5 * dp), removed, [solid(xs, zs, FIXED)]
     below = rows[rows < removed[0]]
     bottom_first = (below[-1] if below.size else 0.0) + dp
-    bottoms = bottom_first + dp * np.arange(layers)
+    own = round((top_first - bottom_first) / dp) + 1
+    ghosts = dp * np.arange(1, layers)
+    own_rows = bottom_first + dp * np.arange(own)
     eps = 1e-6 * dp
     thin = ThinPlate(box[0] - 0.5 * dp, box[1] + 0.5 * dp, 0.5 * (top_first + bottom_first),
                      bottom_first - eps, top_first + eps)
     faces = (bottom_first - 0.5 * dp, top_first + 0.5 * dp)
-    return thin, box, faces, removed, [solid(xs, tops, PLATE_TOP),
-                                       solid(xs, bottoms, PLATE_BOTTOM)]
+    parts = [solid(xs, own_rows, PLATE_TOP), solid(xs, bottom_first - ghosts, PLATE_TOP),
+             solid(xs, own_rows, PLATE_BOTTOM), solid(xs, top_first + ghosts, PLATE_BOTTOM)]
+    return thin, box, faces, removed, parts

@@ -7,7 +7,8 @@ With rates f^n = (a, drho/dt, XSPH correction) evaluated at step n:
                 v^{n+1} = v^n + dt a^{n+1/2},  r^{n+1} = r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2}),
                 rho^{n+1} = rho^n + dt drho^{n+1/2}
 Second order in dt for positions, velocities and densities. Boundary particles take only the
-density updates, clamped at rho0 from below so that walls never attract the fluid.
+density updates, clamped at rho0 from below so that walls never attract the fluid (not the
+thin plate's particles, whose ghosts must carry the extrapolated pressure: see geometry.py).
 
 Time step (Monaghan & Kos 1999): dt = cfl * min(min_a sqrt(h/|a_a|), min_a h/(c0 + s_a)),
 s_a = max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|.
@@ -18,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from sphwave.particles import FLUID
+from sphwave.particles import FLUID, PLATE_TOP
 
 
 @njit(cache=True, parallel=True)
@@ -33,7 +34,7 @@ def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
                 vel_n[i, d] = vel[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
                 vel[i, d] += half * acc[i, d]
-        elif rho[i] < rho0:
+        elif kind[i] < PLATE_TOP and rho[i] < rho0:
             rho[i] = rho0
 
 
@@ -47,7 +48,7 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
             for d in range(2):
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
-        elif rho[i] < rho0:
+        elif kind[i] < PLATE_TOP and rho[i] < rho0:
             rho[i] = rho0
 
 

@@ -187,6 +187,9 @@ class Physics:
     xsph: float = _float(0.5, ">= 0", "<= 1")
     density_diffusion: str = _choice("none", "none", "molteni")
     delta: float = _float(0.1, ">= 0", "<= 1")
+    # Monaghan's (1994) short-range force from a thin plate's particles (physics/repulsion.py);
+    # only computed when the scene has a thin plate
+    plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
 from sphwave.physics.plate import ThinPlate
+from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
@@ -31,6 +32,7 @@ class Effects(NamedTuple):
     xsph: XSPH | None = None
     density_filter: MLSFilter | ShepardFilter | None = None
     plate: ThinPlate | None = None
+    repulsion: LennardJonesRepulsion | None = None
 
 
 @dataclass
@@ -96,7 +98,7 @@ class Solver:
         tait_pressure(self.eos, p.rho, self.press)
         compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.cell,
                       self.cell_start, g.nx, g.nz, self.kernel, self.gravity, e.laminar,
-                      e.artificial, e.diffusion, e.xsph, e.plate, self.acc, self.drho,
+                      e.artificial, e.diffusion, e.xsph, e.plate, e.repulsion, self.acc, self.drho,
                       self.xsph_vel, self.visc_rate)
 
     def filter_density(self) -> None:

@@ -5,7 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from sphwave.callbacks import InstabilityError
 from sphwave.particles import FLUID
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
@@ -82,12 +81,7 @@ def test_no_particle_crosses_the_still_plate(still_b):
     assert inside_plate(sim) == 0
 
 
-KNOWN_FAILURE_B = pytest.mark.xfail(strict=True, raises=InstabilityError, reason=(
-    "open: at B (one plate layer, dp = 0.02, h = 2 dp) a fluid particle under the plate's "
-    "end is pressed onto the bed's first layer at t = 3.56 s and the watchdog stops the run"))
-
-
-@pytest.mark.parametrize("position", ["A", pytest.param("B", marks=KNOWN_FAILURE_B), "C", "D"])
+@pytest.mark.parametrize("position", ["A", "B", "C", "D"])
 def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
     """The seed's wave over a 1 m plate at each position, 4 s (the crest crosses it)."""
     scene = plate_scene(position, wave=True, end=4.0)

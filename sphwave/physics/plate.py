@@ -1,17 +1,22 @@
 """Thin-plate visibility: a plate thinner than the kernel support still acts as a wall.
 
 The plate occupies x0 <= x <= x1 around the mid-plane z = zm. Its boundary particles come in
-two sets: PLATE_TOP particles serve the fluid above zm, PLATE_BOTTOM the fluid below, each set
-nl layers deep (nl = ceil(2h / dp)) whatever the plate thickness, so each side sees a full
-dynamic-boundary wall (Crespo et al. 2007). A pair of points interacts only if it is
-"visible": two fluid points whose segment crosses the mid-plane within [x0, x1] do not
-interact, and over or under the plate a plate particle is seen only from its own side;
-beside the plate's ends only the particles within the plate's own thickness are seen (the
-layers each set adds beyond the other face would otherwise hang off the ends as one-sided
-walls and drive a spurious jet down the ends). This is a line-of-sight test against the
-plate, in the spirit of the visibility criterion used for thin walls in SPH (e.g.
-Belytschko et al. 1996 for cracks); it costs a few flops per pair and is compiled out
-when the scene has no plate.
+two sets: PLATE_TOP serves the fluid above zm, PLATE_BOTTOM the fluid below. Each set holds
+the plate's own rows plus ghost rows beyond the other face, so that the fluid over (or
+under) the plate sees a full dynamic-boundary wall (Crespo et al. 2007), ceil(2h/dp) layers
+deep, whatever the plate's thickness. The rules:
+  - a fluid pair on opposite sides of zm does not interact when both lie over/under the
+    plate (x0 <= x <= x1): the plate hides them from each other;
+  - each side sees only its own set; the ghosts only from over/under the plate, where they
+    take the place of exactly the fluid that is hidden; beside an end, only the plate's own
+    rows (the end face).
+Fluid beside an end sees all fluid, so within one kernel support of an end the fluid over
+the plate still sees the fluid beside the end below it (the flow turns round the end there).
+An earlier rule, a line-of-sight test on the segment between the two points, left holes
+in the kernel support near the ends (the hidden fluid and the ghosts did not match) and
+drove 10-20 % of sqrt(g h) of spurious current in still water; this rule keeps still water
+at B as quiet as without a plate (tests/test_plate.py). It costs a few flops per pair and
+is compiled out when the scene has no plate.
 """
 
 from __future__ import annotations
@@ -34,18 +39,15 @@ class ThinPlate(NamedTuple):
 @njit(cache=True, inline="always")
 def visible(plate: ThinPlate, xa: float, za: float, xb: float, zb: float, kind_b: int) -> bool:
     """Whether point/particle a (fluid or a probe point) sees particle b of kind kind_b."""
+    over_a = xa >= plate.x0 and xa <= plate.x1
     if kind_b == PLATE_TOP or kind_b == PLATE_BOTTOM:
-        if xa < plate.x0 or xa > plate.x1:
-            # Beside an end: only the plate's own particles (its upper half from the top
-            # set, its lower half from the bottom set), not the layers each set adds beyond
-            # the other face - those would hang off the end as a one-sided wall.
-            if kind_b == PLATE_TOP:
-                return zb >= plate.zm and zb <= plate.z_hi
-            return zb < plate.zm and zb >= plate.z_lo
-        return (za > plate.zm) == (kind_b == PLATE_TOP)
+        if (za > plate.zm) != (kind_b == PLATE_TOP):
+            return False  # each side sees only its own set
+        if zb >= plate.z_lo and zb <= plate.z_hi:
+            return True  # the plate itself
+        return over_a  # the ghosts stand in for the fluid hidden below (or above)
     if kind_b != FLUID:
         return True
     if (za - plate.zm) * (zb - plate.zm) >= 0.0:
         return True
-    xc = xa + (plate.zm - za) / (zb - za) * (xb - xa)
-    return xc < plate.x0 or xc > plate.x1
+    return not (over_a and xb >= plate.x0 and xb <= plate.x1)
