@@ -14,7 +14,6 @@ import h5py
 import numpy as np
 import pytest
 
-from sphwave.callbacks import InstabilityError
 from sphwave.particles import FLUID
 from sphwave.run import make_simulation
 from sphwave.scene import load_scene, scene_from_dict
@@ -121,9 +120,6 @@ def steep_scene(length, plate_start, end, dp):
         "output": {"interval": 0.5, "vtu": False}})
 
 
-@pytest.mark.xfail(strict=True, raises=InstabilityError, reason=(
-    "open: at H/h = 0.5 a fluid particle works into the end of the one-particle-thick "
-    "plate at C (t = 1.84 s, x = 1.51 m) and the watchdog stops the run"))
 def test_steep_solitary_over_plate_c_short(tmp_path):
     """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
     sim, mass0 = run(steep_scene(4.0, 1.5, 3.5, 0.02), tmp_path)

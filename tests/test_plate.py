@@ -2,6 +2,7 @@
 
 import math
 
+import h5py
 import numpy as np
 import pytest
 
@@ -96,3 +97,31 @@ def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
     after = side_of_plate(sim) if before else {}
     assert all(after.get(pid, s) == s for pid, s in before.items())
     assert np.isfinite(p.pos).all()
+
+
+def still_max_speed(position, tmp_path):
+    """Largest fluid speed over 1 s <= t <= 3 s of still water (after the first settling)."""
+    data = {"name": "still", "domain": {"length": 3.0}, "resolution": {"dp": 0.02},
+            "time": {"end": 3.0}, "gauges": {"x": [0.5, 1.5, 2.5]},
+            "output": {"interval": 1.0, "vtu": False}}
+    if position is not None:
+        data["plate"] = {"position": position, "start": 1.0, "length": 1.0}
+    sim = make_simulation(scene_from_dict(data), tmp_path, progress=False)
+    sim.run()
+    with h5py.File(tmp_path / "timeseries.h5") as f:
+        t, vmax = f["diagnostics/time"][:], f["diagnostics/max_speed"][:]
+    return vmax[t >= 1.0].max()
+
+
+@pytest.fixture(scope="module")
+def no_plate_noise(tmp_path_factory):
+    return still_max_speed(None, tmp_path_factory.mktemp("noplate"))
+
+
+@pytest.mark.parametrize("position", ["B", "C", "D"])
+def test_still_water_with_plate_is_as_quiet_as_without(tmp_path, position, no_plate_noise):
+    """The plate adds no currents of its own. The tank without a plate has particle-scale
+    noise of 1.0 % of sqrt(g h) in this window (the lattice relaxing); measured with the
+    plate: 1.0 (B), 1.0 (C), 1.5 (D) times that. The earlier end treatment gave 4.6 (D),
+    6.5 (C) and 21 (B) times it, so a bound of 2 times separates the two."""
+    assert still_max_speed(position, tmp_path) < 2.0 * no_plate_noise
