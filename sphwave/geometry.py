@@ -59,8 +59,11 @@ class Flume:
                 | (pos[:, 1] < -half) | ~np.isfinite(pos).all(axis=1))
 
 
-def _hydrostatic(eos: TaitEOS, gravity: float, depth: float, z: np.ndarray) -> np.ndarray:
-    return eos.density_at_pressure(eos.rho0 * gravity * np.clip(depth - z, 0.0, None))
+def _hydrostatic(eos: TaitEOS, gravity: float, depth: float, z: np.ndarray,
+                 clip: bool = True) -> np.ndarray:
+    """Density of rho0 g (depth - z), held at rho0 above the water unless clip is False."""
+    head = np.clip(depth - z, 0.0, None) if clip else depth - z
+    return eos.density_at_pressure(eos.rho0 * gravity * head)
 
 
 def build_flume(length: float, height: float, depth: float, dp: float, coefh: float,
@@ -80,10 +83,9 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
 
     def solid(xs: np.ndarray, zs: np.ndarray, kind: int) -> Particles:
         x, z = np.meshgrid(xs, zs, indexing="ij")
-        if kind in (PLATE_TOP, PLATE_BOTTOM):  # extrapolated above the water: see _plate
-            rho = eos.density_at_pressure(eos.rho0 * gravity * (depth - z.ravel()))
-        else:
-            rho = _hydrostatic(eos, gravity, depth, z.ravel())
+        # the thin plate's ghosts are extrapolated above the water (see _plate)
+        rho = _hydrostatic(eos, gravity, depth, z.ravel(),
+                           clip=kind not in (PLATE_TOP, PLATE_BOTTOM))
         p = block(xs, zs, kind, rho, 0.0)
         p.mass = rho * dp * dp  # V = m / rho = dp^2: the lattice starts in equilibrium
         return p

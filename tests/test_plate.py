@@ -14,11 +14,13 @@ G, RHO = 9.81, 1000.0
 
 
 def plate_scene(position, thickness=0.02, wave=False, end=3.0, dp=0.02, **extra):
+    """The 3 m tank with a 1 m plate at `position` (None: no plate)."""
     data = {"name": f"plate_{position}", "domain": {"length": 3.0},
             "resolution": {"dp": dp}, "time": {"end": end},
-            "plate": {"position": position, "start": 1.0, "length": 1.0,
-                      "thickness": thickness},
             "gauges": {"x": [0.5, 1.5, 2.5]}, "output": {"interval": 1.0, "vtu": False}}
+    if position is not None:
+        data["plate"] = {"position": position, "start": 1.0, "length": 1.0,
+                         "thickness": thickness}
     if wave:
         data["wavemaker"] = {"height": 0.024}
     data.update(extra)
@@ -101,12 +103,7 @@ def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
 
 def still_max_speed(position, tmp_path):
     """Largest fluid speed over 1 s <= t <= 3 s of still water (after the first settling)."""
-    data = {"name": "still", "domain": {"length": 3.0}, "resolution": {"dp": 0.02},
-            "time": {"end": 3.0}, "gauges": {"x": [0.5, 1.5, 2.5]},
-            "output": {"interval": 1.0, "vtu": False}}
-    if position is not None:
-        data["plate"] = {"position": position, "start": 1.0, "length": 1.0}
-    sim = make_simulation(scene_from_dict(data), tmp_path, progress=False)
+    sim = make_simulation(plate_scene(position, end=3.0), tmp_path, progress=False)
     sim.run()
     with h5py.File(tmp_path / "timeseries.h5") as f:
         t, vmax = f["diagnostics/time"][:], f["diagnostics/max_speed"][:]
