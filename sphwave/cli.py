@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from dataclasses import replace
 from pathlib import Path
@@ -187,14 +188,20 @@ def _add_analysis_commands(sub) -> None:
     study.set_defaults(func=_study)
 
 
+_OVERRIDE = re.compile(r"^[A-Za-z_]\w*(\.\w+)+=")
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # `section.key=value` overrides may stand anywhere, also after an option that takes a list
+    # (`--positions B C time.end=12`), where argparse would swallow them.
+    overrides = [a for a in argv if _OVERRIDE.match(a)]
     parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
-    # key=value overrides may also come after options (argparse stops at the first option)
-    if extra and hasattr(args, "overrides") and all("=" in e and e[0] != "-" for e in extra):
-        args.overrides = [*args.overrides, *extra]
-    elif extra:
-        parser.error(f"unrecognized arguments: {' '.join(extra)}")
+    args = parser.parse_args([a for a in argv if not _OVERRIDE.match(a)])
+    if overrides and not hasattr(args, "overrides"):
+        parser.error(f"{args.command} takes no scene overrides: {' '.join(overrides)}")
+    if overrides:
+        args.overrides = [*args.overrides, *overrides]
     try:
         return args.func(args)
     except SceneError as err:

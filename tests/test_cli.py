@@ -32,3 +32,12 @@ def test_unknown_key_in_file(tmp_path, capsys):
     case.write_text(CASE.read_text().replace("[time]", "[time]\nends = 3.0"))
     assert main(["run", str(case), "--output", str(tmp_path / "o"), "-q"]) == 2
     assert "time.ends" in capsys.readouterr().err
+
+
+def test_overrides_after_a_list_option_reach_the_scene(tmp_path, capsys):
+    # `--positions B C key=value` must not read the override as a position
+    out = tmp_path / "study"
+    argv = ["study", "plate-positions", "--positions", "B", "resolution.dp=-0.01", "-o", str(out)]
+    assert main(argv) == 2
+    assert "resolution.dp" in capsys.readouterr().err
+    assert not out.exists()
