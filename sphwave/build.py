@@ -32,9 +32,7 @@ def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
     diffusion = MolteniColagrossi(ph.delta, h, c0) if ph.density_diffusion == "molteni" else None
     xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
-    dfilter = None
-    if ph.density_filter in filters:
-        dfilter = filters[ph.density_filter](ph.filter_every, ph.boundary_density == "filtered")
+    dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
     return Effects(laminar, artificial, diffusion, xsph, dfilter)
 
 

@@ -184,9 +184,6 @@ class Physics:
     alpha: float = _float(0.01, ">= 0")
     density_filter: str = _choice("mls", "mls", "shepard", "none")
     filter_every: int = _int(30, ">= 1")
-    # "continuity": dynamic boundaries as in the seed (Crespo et al. 2007); "filtered": the
-    # density filter also re-estimates the fixed and moving boundaries' density
-    boundary_density: str = _choice("continuity", "continuity", "filtered")
     xsph: float = _float(0.5, ">= 0", "<= 1")
     density_diffusion: str = _choice("none", "none", "molteni")
     delta: float = _float(0.1, ">= 0", "<= 1")
@@ -313,9 +310,6 @@ def _cross_check(s: Scene) -> None:
     if s.column is not None and s.column.width > d.length:
         raise _invalid("column.width", s.column.width,
                        f"must be <= domain.length ({d.length:g})")
-    if s.physics.boundary_density == "filtered" and s.physics.density_filter == "none":
-        raise _invalid("physics.boundary_density", "filtered",
-                       'needs a density filter (physics.density_filter "mls" or "shepard")')
     if d.depth >= d.height:
         raise _invalid(
             "domain.depth", d.depth, f"must be < domain.height ({d.height:g})"

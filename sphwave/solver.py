@@ -105,8 +105,7 @@ class Solver:
         p, g, f = self.particles, self.grid, self.effects.density_filter
         out = np.empty_like(p.rho)
         filter_density(p.pos, p.rho, p.mass, p.kind, self.cell, self.cell_start, g.nx, g.nz,
-                       self.kernel, isinstance(f, MLSFilter), self.effects.plate, out,
-                       f.boundaries)
+                       self.kernel, isinstance(f, MLSFilter), self.effects.plate, out)
         p.rho[:] = out
 
     def stable_dt(self) -> float:

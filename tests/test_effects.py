@@ -24,8 +24,6 @@ def test_named_effects_are_built():
     assert isinstance(e.density_filter, ShepardFilter) and e.density_filter.every == 30
     assert e.xsph.eps == 0.5 and e.diffusion.delta == 0.1
     assert isinstance(_effects().density_filter, MLSFilter)
-    assert not _effects().density_filter.boundaries  # the seed's dynamic boundaries
-    assert _effects(boundary_density="filtered").density_filter.boundaries
 
 
 def test_plate_visibility_only_with_a_plate():

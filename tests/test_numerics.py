@@ -8,7 +8,7 @@ import pytest
 from sphwave.integrate import corrector, predictor
 from sphwave.kernels import make_kernel
 from sphwave.neighbors import cell_of_particles, counting_sort, make_grid
-from sphwave.particles import FIXED, FLUID, PLATE_TOP
+from sphwave.particles import FIXED, FLUID
 from sphwave.physics.filters import filter_density
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
@@ -38,42 +38,6 @@ def test_mls_filter_reproduces_a_linear_density_exactly(name):
     filter_density(pos, rho, mass, kind, cells, start, grid.nx, grid.nz, kern, False, None,
                    shepard)
     assert np.max(np.abs(shepard - rho)) > 1e-3  # Shepard is not exact: the test can fail
-
-
-def test_boundary_density_filter_heals_a_drifted_wall_particle():
-    """physics.boundary_density = "filtered": a fixed boundary particle whose density has
-    drifted to rho0 in a linear (hydrostatic-like) field is pulled back to the field by one
-    MLS pass; it keeps only its own kernel share of the error, W(0) V / sum W V (about 0.15
-    at h = 1.5 dp; bound 0.3). Without the option, and for the plate's own sets, boundary
-    densities are copied untouched."""
-    dp = 0.01
-    xs, zs = np.meshgrid(dp * (0.5 + np.arange(20)), dp * (0.5 + np.arange(12)))
-    pos = np.column_stack([xs.ravel(), zs.ravel()])
-    rho = 1010.0 - 50.0 * pos[:, 1]
-    mass = rho * dp * dp
-    kind = np.where(pos[:, 1] < 3 * dp, FIXED, FLUID).astype(np.int8)
-    drifted = np.flatnonzero((kind == FIXED) & (np.abs(pos[:, 0] - 0.105) < 1e-9)
-                             & (np.abs(pos[:, 1] - 0.025) < 1e-9))[0]
-    plate = np.flatnonzero((kind == FIXED) & (np.abs(pos[:, 0] - 0.155) < 1e-9))[0]
-    kind[plate] = PLATE_TOP
-    exact = rho[drifted]
-    rho[drifted] = 1000.0
-    kern = make_kernel("wendland", 1.5 * dp)
-    grid = make_grid(-0.1, 0.3, -0.1, 0.3, 2 * kern.h)
-    cells = cell_of_particles(pos, grid)
-    order, start = counting_sort(cells, grid.ncells)
-    inv = np.argsort(order)
-    drifted, plate = inv[drifted], inv[plate]
-    pos, rho, mass, kind, cells = pos[order], rho[order], mass[order], kind[order], cells[order]
-    results = {}
-    for boundaries in (False, True):
-        out = np.empty_like(rho)
-        filter_density(pos, rho, mass, kind, cells, start, grid.nx, grid.nz, kern, True, None,
-                       out, boundaries)
-        results[boundaries] = out
-    assert results[False][drifted] == rho[drifted]
-    assert results[True][plate] == rho[plate]
-    assert abs(results[True][drifted] - exact) < 0.3 * abs(rho[drifted] - exact)
 
 
 def _oscillator_error(dt: float, t_end: float = 2.0, omega: float = 3.0) -> float:

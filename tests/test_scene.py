@@ -272,13 +272,6 @@ def test_dp_too_coarse() -> None:
         scene_from_dict(_with("resolution", dp=0.06))
 
 
-def test_filtered_boundaries_need_a_filter() -> None:
-    ok = scene_from_dict({"physics": {"boundary_density": "filtered"}})
-    assert ok.physics.boundary_density == "filtered"
-    with pytest.raises(SceneError, match=r"physics\.boundary_density.*needs a density filter"):
-        scene_from_dict({"physics": {"boundary_density": "filtered", "density_filter": "none"}})
-
-
 def test_gauge_outside_domain() -> None:
     with pytest.raises(SceneError, match=r"gauges\.x = \[6\.0, 40\.0\]: 40 .*< domain"):
         scene_from_dict(_with("gauges", x=[6, 40]))

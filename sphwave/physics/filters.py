@@ -6,13 +6,6 @@
 which reproduces a linear density field exactly. Where A is near singular (too few
 neighbours), the zeroth-order `ShepardFilter` is used:  rho_a = sum_b m_b W_ab / sum_b V_b W_ab.
 Sums run over fluid and boundary neighbours, the particle itself included.
-
-With `boundaries` (scene `physics.boundary_density = "filtered"`) the fixed and moving
-boundary particles are filtered too. A dynamic boundary particle's density is otherwise
-only integrated by the continuity equation; where the flow past it has a non-zero SPH
-divergence in its truncated support (a corner, the bed under a plate's end) it drifts without
-limit, and a wall particle that has drifted to rho0 stops pushing back (README, "The plate").
-The plate's own sets (and their ghosts) are left alone.
 """
 
 from __future__ import annotations
@@ -24,29 +17,26 @@ from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import row_range
-from sphwave.particles import FLUID, PLATE_TOP
+from sphwave.particles import FLUID
 from sphwave.physics.plate import visible
 
 
 class MLSFilter(NamedTuple):
     every: int
-    boundaries: bool = False
 
 
 class ShepardFilter(NamedTuple):
     every: int
-    boundaries: bool = False
 
 
 @njit(cache=True, parallel=True)
 def filter_density(pos, rho, mass, kind, cell, cell_start, nx, nz, kern: Kernel, mls: bool,
-                   plate, out, boundaries=False):
-    """Filtered density of every fluid particle (and, with `boundaries`, of every fixed and
-    moving boundary particle) into `out`; the others copied."""
+                   plate, out):
+    """Filtered density of every fluid particle into `out` (boundaries copied)."""
     n = pos.shape[0]
     supp2 = 4.0 * kern.h * kern.h
     for a in prange(n):
-        if kind[a] != FLUID and not (boundaries and kind[a] < PLATE_TOP):
+        if kind[a] != FLUID:
             out[a] = rho[a]
             continue
         xa = pos[a, 0]
