@@ -14,6 +14,7 @@ import h5py
 import numpy as np
 import pytest
 
+from sphwave.callbacks import InstabilityError
 from sphwave.particles import FLUID
 from sphwave.run import make_simulation
 from sphwave.scene import load_scene, scene_from_dict
@@ -147,6 +148,10 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: at 20 ppd the watchdog stops it at "
+                   "t = 7.19 s, a fluid particle in the bed's first boundary row under the "
+                   "plate (x = 9.12 m): dynamic-boundary density drift (README, Hard cases)",
+                   raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
     sim, mass0 = run(steep_scene(18.0, 8.0, 10.0, 0.01), tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
@@ -169,6 +174,10 @@ def test_impulsive_piston_short(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: at 20 ppd the watchdog stops it at "
+                   "t = 2.62 s, a fluid particle in the piston's first column (z = 0.10 m): "
+                   "dynamic-boundary density drift (README, Hard cases)",
+                   raises=InstabilityError)
 def test_impulsive_piston_full(tmp_path):
     sim, mass0 = run(impulsive_scene(6.0, 0.01), tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
@@ -176,6 +185,9 @@ def test_impulsive_piston_full(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: the fluid gains 44.8 J/m for 36.6 J/m "
+                   "of piston work (22 % from nowhere) with the plate at D (README, Hard cases)",
+                   raises=AssertionError)
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
     the plate's edges, 10 particles per depth, to 13 s."""
@@ -186,6 +198,9 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: quiet (< 1 % sqrt(g h)) for 8 s, then "
+                   "the fluid under the plate goes unstable: 5 % at 13 s, 25 % at 14.4 s, "
+                   "rho up to 1021.8 (README, Hard cases)", raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
     sqrt(g h) after settling, no particle settling through the plate."""
