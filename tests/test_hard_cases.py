@@ -186,7 +186,8 @@ def test_impulsive_piston_full(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured 2026-12-13: the fluid gains 44.8 J/m for 36.6 J/m "
-                   "of piston work (22 % from nowhere) with the plate at D (README, Hard cases)",
+                   "of piston work (22 % from nowhere); the flume gains it with the plate at B or "
+                   "out of the way too (README, Hard cases)",
                    raises=AssertionError)
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
