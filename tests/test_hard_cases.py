@@ -79,10 +79,9 @@ def dam_break_data(t_max=3.0):
     return [(s, float(t), float(z)) for s, t, z in rows if float(t) <= t_max]
 
 
-def experiments_envelope(t):
-    """(lowest, highest) Z of the two experiments at T, each interpolated between its own
-    points and used only within the T it covers."""
-    data = dam_break_data(t_max=np.inf)
+def experiments_envelope(t, data):
+    """(lowest, highest) Z of the experiments in `data` at T, each interpolated between its
+    own points and used only within the T it covers."""
     zs = []
     for source in {s for s, _, _ in data}:
         ts, z = np.array([(tt, zz) for s, tt, zz in data if s == source]).T
@@ -101,10 +100,11 @@ def check_dam_break_front(tracker, dp_over_a):
     a/25 up to 0.079 above it (T = 2.0, 3.4 % of Z, against a band of 0.086 there): the finer
     run, with less numerical dissipation and no bed friction, runs ahead of both."""
     front = np.array(tracker.rows)
-    for source, t, _ in dam_break_data():
-        if t < 0.5:
+    data = dam_break_data(t_max=np.inf)  # the envelope interpolates past T = 3
+    for source, t, _ in data:
+        if t < 0.5 or t > 3.0:
             continue
-        lo, hi = experiments_envelope(t)
+        lo, hi = experiments_envelope(t, data)
         ours = np.interp(t, front[:, 0], front[:, 1])
         tol = dp_over_a + 0.02 * hi
         assert lo - tol <= ours <= hi + tol, (source, t, (lo, hi), ours)
