@@ -7,6 +7,7 @@ import math
 from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
 from sphwave.particles import Particles
+from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
@@ -33,7 +34,8 @@ def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
     xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
     dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
-    return Effects(laminar, artificial, diffusion, xsph, dfilter)
+    walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every) if ph.boundary == "mdbc" else None
+    return Effects(laminar, artificial, diffusion, xsph, dfilter, walls=walls)
 
 
 def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:

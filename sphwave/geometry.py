@@ -106,7 +106,37 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
         fluid.reorder(np.flatnonzero(~inside))
         parts += plate_parts
     particles = Particles.concatenate([fluid, *parts])
-    return particles, Flume(length, height, depth, dp, layers, thin, box, faces)
+    flume = Flume(length, height, depth, dp, layers, thin, box, faces)
+    walls = np.isin(particles.kind, (FIXED, MOVING))
+    particles.mirror[walls] = mirror_offsets(particles.pos[walls], wet_outline(flume))
+    return particles, flume
+
+
+def wet_outline(flume: Flume) -> np.ndarray:
+    """Vertices of the polyline that bounds the fluid at t = 0: piston face, bed (over the step
+    when the plate rests on it), end wall."""
+    top, length = flume.height, flume.length
+    pts = [(0.0, top), (0.0, 0.0)]
+    if flume.plate_box is not None and flume.plate is None:  # the step at A
+        x0 = flume.plate_box[0] - 0.5 * flume.dp
+        x1 = flume.plate_box[1] + 0.5 * flume.dp
+        zt = flume.plate_faces[1]
+        pts += [(x0, 0.0), (x0, zt), (x1, zt), (x1, 0.0)]
+    pts += [(length, 0.0), (length, top)]
+    return np.array(pts)
+
+
+def mirror_offsets(pos: np.ndarray, outline: np.ndarray) -> np.ndarray:
+    """Offset from each point to its mirror image through the nearest point of `outline`
+    (a polyline): across a face along its normal, through the corner point in a corner."""
+    a, b = outline[:-1], outline[1:]
+    seg = b - a
+    rel = pos[:, None, :] - a[None, :, :]
+    t = np.clip((rel * seg).sum(-1) / (seg * seg).sum(-1), 0.0, 1.0)
+    foot = a[None] + t[..., None] * seg[None]
+    dist = np.linalg.norm(pos[:, None, :] - foot, axis=-1)
+    nearest = foot[np.arange(len(pos)), dist.argmin(axis=1)]
+    return 2.0 * (nearest - pos)
 
 
 def _plate(plate, cols, rows, dp, layers, solid):

@@ -27,6 +27,7 @@ class Particles:
     kind: np.ndarray  # int8, see the constants above
     pos0: np.ndarray  # (n, 2) initial position (moving boundaries move relative to it)
     pid: np.ndarray
+    mirror: np.ndarray  # (n, 2) a wall particle's offset to its ghost node (physics/boundary.py)
 
     @property
     def n(self) -> int:
@@ -62,4 +63,4 @@ def block(xs: np.ndarray, zs: np.ndarray, kind: int, rho: float | np.ndarray,
         if np.ndim(rho) == 0 else np.asarray(rho, dtype=np.float64)
     return Particles(pos=pos, vel=np.zeros_like(pos), rho=rho_arr, mass=np.full(n, mass),
                      kind=np.full(n, kind, dtype=np.int8), pos0=pos.copy(),
-                     pid=np.arange(n, dtype=np.int64))
+                     pid=np.arange(n, dtype=np.int64), mirror=np.zeros_like(pos))

@@ -12,7 +12,8 @@ from sphwave.geometry import Flume
 from sphwave.integrate import corrector, predictor, stable_dt
 from sphwave.kernels import Kernel
 from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid
-from sphwave.particles import MOVING, Particles
+from sphwave.particles import FIXED, MOVING, Particles
+from sphwave.physics.boundary import ModifiedDBC, wall_density
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
@@ -33,6 +34,7 @@ class Effects(NamedTuple):
     density_filter: MLSFilter | ShepardFilter | None = None
     plate: ThinPlate | None = None
     repulsion: LennardJonesRepulsion | None = None
+    walls: ModifiedDBC | None = None  # None: the seed's dynamic boundary (continuity only)
 
 
 @dataclass
@@ -69,6 +71,12 @@ class Solver:
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
         self._moving = p.kind == MOVING
+        if self.piston is not None:
+            # The piston and the bed within one kernel support of its stroke keep the dynamic
+            # boundary (no ghost node): with ghost resets there, fluid leaked into the bed at
+            # the foot of the decelerating piston (measured, README).
+            reach = self.piston.stroke + 2.0 * self.kernel.h
+            p.mirror[self._moving | ((p.kind == FIXED) & (p.pos[:, 0] < reach))] = 0.0
         self.move_boundaries(self.t)
         self.sort()
         self.rates()
@@ -108,6 +116,12 @@ class Solver:
                        self.kernel, isinstance(f, MLSFilter), self.effects.plate, out)
         p.rho[:] = out
 
+    def reset_walls(self) -> None:
+        """Wall densities from their ghost nodes (physics/boundary.py)."""
+        p, g = self.particles, self.grid
+        wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start, g, self.kernel,
+                     self.effects.plate, self.effects.walls)
+
     def stable_dt(self) -> float:
         return stable_dt(self.acc, self.visc_rate, self.particles.kind, self.kernel.h,
                          self.eos.c0, self.cfl)
@@ -116,9 +130,13 @@ class Solver:
     def step(self, dt: float | None = None) -> float:
         """One step of dt (default: the stable dt); returns it. Rates at t are up to date on
         entry (computed at the end of the previous step or in __post_init__)."""
-        f = self.effects.density_filter
+        f, w = self.effects.density_filter, self.effects.walls
         if f is not None and self.steps > 0 and self.steps % f.every == 0:
             self.filter_density()
+        if w is not None and self.steps % w.every == 0:
+            self.reset_walls()
+        if self.steps > 0 and ((f is not None and self.steps % f.every == 0)
+                               or (w is not None and self.steps % w.every == 0)):
             self.rates()
         if dt is None:
             dt = self.stable_dt()

@@ -1,0 +1,128 @@
+"""`ModifiedDBC`: the dynamic boundary's wall densities re-initialised, every few steps, from
+the fluid at a ghost node mirrored into the flow (the ghost-node density of English et al.
+2021, Comp. Part. Mech. 9, 1-15).
+
+With the seed's dynamic boundary (Crespo et al. 2007) a wall particle's density evolves only by
+the continuity equation, so wherever the flow past it has a non-zero SPH divergence it drifts
+without limit (measured at the step's corner at A and under the plate's leading edge at C,
+README). Here each wall particle b has a ghost node g = r_b + d_b, its mirror image through
+the nearest point of the fluid region (through the corner point in a corner; geometry.py). At g
+a first-order consistent interpolation over the fluid alone (Liu & Liu 2006) gives the density
+and its gradient:
+
+    A beta = s,   A = sum_f V_f W_gf phi phi^T,   s = sum_f m_f W_gf phi,
+    phi = (1, (x_f - x_g) / h, (z_f - z_g) / h),
+
+and the wall takes rho_b = beta_0 + (beta_1 (x_b - x_g) + beta_2 (z_b - z_g)) / h (the
+hydrostatic part extrapolated through the wall). Where det A is too small for the gradient, the
+interpolation treats the empty part of the support as fluid at rest at p = 0:
+rho_g = rho0 + sum V W (rho_f - rho0). The density is kept >= rho0, as with the dynamic
+boundary, so that a wall never pulls the fluid towards itself.
+
+Between resets (every `every` steps, the density filter's period) the walls keep the dynamic
+boundary's continuity equation, and with it its stiff response to fluid pressing on them: the
+reset removes the slow drift, not the fast repulsion. Two places keep the continuity value:
+  - near the free surface (where sum V W over the fluid and the solids at the ghost is
+    < `full`): there the ghost value copies the surface particles' density noise into the
+    wall, which then pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h)
+    at the wall-surface corners within 0.1 s when every wall took its ghost value);
+  - the piston and the bed within one kernel support of its stroke (solver.py): reset from
+    the fluid at the foot of the decelerating piston, which sits below hydrostatic, they let
+    fluid into the bed there (A at 10 ppd), where the dynamic boundary's piston, compressed
+    by its own push, holds it out.
+The thin plate keeps its own ghost rows (physics/plate.py).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit, prange
+
+from sphwave.kernels import Kernel, kernel_w
+from sphwave.neighbors import CellGrid, row_range
+from sphwave.particles import FIXED, FLUID, MOVING
+from sphwave.physics.plate import visible
+
+
+class ModifiedDBC(NamedTuple):
+    rho0: float
+    every: int  # steps between resets
+    # det A below this drops the gradient (a full lattice support gives about 0.077 at h = 2 dp
+    # with Wendland C2, a ghost dp/2 below the surface 0.011, dp/2 above it 4.5e-4)
+    det_min: float = 1e-3
+    # sum V W (fluid and solid) at the ghost below which the continuity value is kept
+    full: float = 0.9
+
+
+@njit(cache=True, parallel=True)
+def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate,
+                 mdbc: ModifiedDBC):
+    """Set rho of every FIXED and MOVING particle from the fluid at its ghost node."""
+    h = kern.h
+    inv_h = 1.0 / h
+    supp2 = 4.0 * h * h
+    inv_cell = 1.0 / grid.size
+    for a in prange(pos.shape[0]):
+        if (kind[a] != FIXED and kind[a] != MOVING) or (mirror[a, 0] == 0.0
+                                                         and mirror[a, 1] == 0.0):
+            continue  # not a wall, or a wall with no ghost node
+        xg = pos[a, 0] + mirror[a, 0]
+        zg = pos[a, 1] + mirror[a, 1]
+        ix = min(max(int(np.floor((xg - grid.x0) * inv_cell)), 0), grid.nx - 1)
+        iz = min(max(int(np.floor((zg - grid.z0) * inv_cell)), 0), grid.nz - 1)
+        cell = iz * grid.nx + ix
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        s0 = s1 = s2 = 0.0
+        filled = 0.0  # sum V W over fluid and solid: < 1 where the support reaches the air
+        for drow in range(-1, 2):
+            lo, hi = row_range(cell_start, cell, drow, grid.nx, grid.nz)
+            for b in range(lo, hi):
+                dx = (pos[b, 0] - xg) * inv_h
+                dz = (pos[b, 1] - zg) * inv_h
+                r2 = dx * dx + dz * dz
+                if r2 * h * h >= supp2:
+                    continue
+                if plate is not None and not visible(plate, xg, zg, pos[b, 0], pos[b, 1],
+                                                     kind[b]):
+                    continue
+                mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
+                vw = mw / rho[b]
+                filled += vw
+                if kind[b] != FLUID:
+                    continue
+                a00 += vw
+                a01 += vw * dx
+                a02 += vw * dz
+                a11 += vw * dx * dx
+                a12 += vw * dx * dz
+                a22 += vw * dz * dz
+                s0 += mw
+                s1 += mw * dx
+                s2 += mw * dz
+        if filled < mdbc.full:
+            continue  # near the free surface: keep the density from continuity
+        rho[a] = _extrapolated(a00, a01, a02, a11, a12, a22, s0, s1, s2,
+                               -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+
+
+@njit(cache=True, inline="always")
+def _extrapolated(a00, a01, a02, a11, a12, a22, s0, s1, s2, ex, ez, mdbc):
+    """beta_0 + beta_1 ex + beta_2 ez with A beta = s (cofactors), or the Shepard or rho0
+    fallbacks; (ex, ez) = (r_b - r_g) / h. Never below rho0."""
+    c00 = a11 * a22 - a12 * a12
+    c01 = a02 * a12 - a01 * a22
+    c02 = a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    if det < mdbc.det_min:
+        value = mdbc.rho0 + s0 - mdbc.rho0 * a00  # the empty part of the support at p = 0
+    else:
+        c11 = a00 * a22 - a02 * a02
+        c12 = a01 * a02 - a00 * a12
+        c22 = a00 * a11 - a01 * a01
+        b0 = c00 * s0 + c01 * s1 + c02 * s2
+        b1 = c01 * s0 + c11 * s1 + c12 * s2
+        b2 = c02 * s0 + c12 * s1 + c22 * s2
+        value = (b0 + b1 * ex + b2 * ez) / det
+    return max(value, mdbc.rho0)
