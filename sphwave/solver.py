@@ -126,17 +126,21 @@ class Solver:
         return stable_dt(self.acc, self.visc_rate, self.particles.kind, self.kernel.h,
                          self.eos.c0, self.cfl)
 
+    def _due(self, effect: MLSFilter | ShepardFilter | ModifiedDBC | None) -> bool:
+        """Whether a periodic effect (one with `every`) acts before this step."""
+        return effect is not None and self.steps > 0 and self.steps % effect.every == 0
+
     # -- the step -------------------------------------------------------------------------
     def step(self, dt: float | None = None) -> float:
         """One step of dt (default: the stable dt); returns it. Rates at t are up to date on
         entry (computed at the end of the previous step or in __post_init__)."""
-        f, w = self.effects.density_filter, self.effects.walls
-        if f is not None and self.steps > 0 and self.steps % f.every == 0:
+        filter_due = self._due(self.effects.density_filter)
+        walls_due = self._due(self.effects.walls)
+        if filter_due:
             self.filter_density()
-        if w is not None and self.steps % w.every == 0:
+        if walls_due:
             self.reset_walls()
-        if self.steps > 0 and ((f is not None and self.steps % f.every == 0)
-                               or (w is not None and self.steps % w.every == 0)):
+        if filter_due or walls_due:
             self.rates()
         if dt is None:
             dt = self.stable_dt()

@@ -70,12 +70,14 @@ def test_bed_pressure_is_hydrostatic(tank):
 def test_spurious_currents_stay_small(tank, request):
     """After the first 0.5 s of settling, the largest fluid speed stays below 1 % of
     sqrt(g h) (the issue's bar). With laminar viscosity alone (nu = 1e-6, Re ~ 1e5) nothing
-    damps the lattice's relaxation noise: measured 1.7 % of sqrt(g h) at 10 particles per
-    depth, in the bulk, at t = 4.9 s; with alpha = 0.01 added, 0.60 %. The first is a known
-    shortfall, kept visible as a strict xfail."""
+    damps the lattice's relaxation noise. Measured at 10 particles per depth, modified dynamic
+    boundary (the default): 1.04 % of sqrt(g h) at t = 0.65 s, at a wall-surface corner
+    (0.89 % after 0.8 s, 0.48 % after 4 s; the seed's dynamic boundary: 1.7 % at 4.9 s, in the
+    bulk); with alpha = 0.01 added, 0.49 %. The first is a known shortfall, kept visible as
+    a strict xfail."""
     sim, _, speeds = tank
     if sim.solver.effects.artificial is None:
         request.applymarker(pytest.mark.xfail(
-            strict=True, reason="laminar-only still water: 1.7 % sqrt(gh) (README)"))
+            strict=True, reason="laminar-only still water: 1.04 % sqrt(gh) at 0.65 s (README)"))
     late = speeds[speeds[:, 0] >= 0.5, 1]
     assert late.max() < 0.01 * math.sqrt(9.81 * 0.2)
