@@ -148,9 +148,10 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: at 20 ppd the watchdog stops it at "
-                   "t = 7.19 s, a fluid particle in the bed's first boundary row under the "
-                   "plate (x = 9.12 m): dynamic-boundary density drift (README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 with physics.boundary = dbc (not rerun "
+                   "with mdbc): at 20 ppd the watchdog stops it at t = 7.19 s, a fluid particle "
+                   "in the bed's first boundary row under the plate (x = 9.12 m): "
+                   "dynamic-boundary density drift (README, Hard cases)",
                    raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
     sim, mass0 = run(steep_scene(18.0, 8.0, 10.0, 0.01), tmp_path)
@@ -174,9 +175,10 @@ def test_impulsive_piston_short(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: at 20 ppd the watchdog stops it at "
-                   "t = 2.62 s, a fluid particle in the piston's first column (z = 0.10 m): "
-                   "dynamic-boundary density drift (README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 (mdbc; the piston keeps the dynamic "
+                   "boundary): at 20 ppd the watchdog stops it at t = 2.63 s, a fluid particle "
+                   "0.3 dp from the piston's first column (z = 0.078 m); dbc: 2.62 s "
+                   "(README, Hard cases)",
                    raises=InstabilityError)
 def test_impulsive_piston_full(tmp_path):
     sim, mass0 = run(impulsive_scene(6.0, 0.01), tmp_path)
@@ -185,9 +187,9 @@ def test_impulsive_piston_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: the fluid gains 44.8 J/m for 36.6 J/m "
-                   "of piston work (22 % from nowhere); the flume gains it with the plate at B or "
-                   "out of the way too (README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: the fluid gains 45.0 J/m for 36.6 J/m "
+                   "of piston work (23 % from nowhere; dbc 44.8); the flume gains it with the "
+                   "plate at B or out of the way too (README, Hard cases)",
                    raises=AssertionError)
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
@@ -199,7 +201,8 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: quiet (< 1 % sqrt(g h)) for 8 s, then "
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 with dbc (not rerun with mdbc): quiet "
+                   "(< 1 % sqrt(g h)) for 8 s, then "
                    "the fluid under the plate goes unstable: 5 % at 13 s, 25 % at 14.4 s, "
                    "rho up to 1021.8 (README, Hard cases)", raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
