@@ -59,7 +59,8 @@ class ModifiedDBC(NamedTuple):
 @njit(cache=True, parallel=True)
 def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate,
                  mdbc: ModifiedDBC):
-    """Set rho of every FIXED and MOVING particle from the fluid at its ghost node."""
+    """Set rho of every FIXED and MOVING particle that has a ghost node (mirror != 0) whose
+    support is full, from the fluid there; the others keep theirs."""
     h = kern.h
     inv_h = 1.0 / h
     supp2 = 4.0 * h * h
@@ -109,8 +110,9 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
 
 @njit(cache=True, inline="always")
 def _extrapolated(a00, a01, a02, a11, a12, a22, s0, s1, s2, ex, ez, mdbc):
-    """beta_0 + beta_1 ex + beta_2 ez with A beta = s (cofactors), or the Shepard or rho0
-    fallbacks; (ex, ez) = (r_b - r_g) / h. Never below rho0."""
+    """beta_0 + beta_1 ex + beta_2 ez with A beta = s (cofactors), (ex, ez) = (r_b - r_g) / h;
+    where det A < det_min, the value with the empty part of the support at p = 0. Never below
+    rho0."""
     c00 = a11 * a22 - a12 * a12
     c01 = a02 * a12 - a01 * a22
     c02 = a01 * a12 - a02 * a11
