@@ -40,7 +40,8 @@ class Diagnostics:
     """Mass, energies, dt, max speed, density range and escaped particles -> /diagnostics."""
 
     UNITS = {"time": "s", "dt": "s", "mass": "kg/m", "kinetic_energy": "J/m",
-             "potential_energy": "J/m", "max_speed": "m/s", "rho_min": "kg/m^3",
+             "potential_energy": "J/m", "elastic_energy": "J/m", "wall_elastic_energy": "J/m",
+             "max_speed": "m/s", "rho_min": "kg/m^3",
              "rho_max": "kg/m^3", "outside": "1"}
 
     def __init__(self, series: TimeSeriesFile, schedule) -> None:
@@ -57,6 +58,9 @@ class Diagnostics:
             "time": s.t, "dt": s.dt, "mass": math.fsum(m),  # exact, whatever the order
             "kinetic_energy": 0.5 * (m * speed2).sum(),
             "potential_energy": (m * s.gravity * p.pos[f, 1]).sum(),
+            # the compression energy, sum m e(rho) (eos.py), of the fluid and of the walls
+            "elastic_energy": (m * s.eos.elastic_energy(rho)).sum(),
+            "wall_elastic_energy": (p.mass[~f] * s.eos.elastic_energy(p.rho[~f])).sum(),
             "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
             "outside": float(s.flume.outside(p.pos[f], s.piston_x()).sum()),
         }

@@ -3,8 +3,11 @@
 Invariants checked in every case: no NaN/Inf, mass exactly conserved, no fluid particle out of
 the tank or inside a solid (the watchdog also checks these every 10 steps and would stop the
 run), density within a stated band, energy bounded - and where a piston moves, the energy
-budget: the work it did equals the fluid's gain in kinetic + potential energy plus what was
-dissipated, with the dissipated share in [0, stated maximum].
+budget: the work it did equals the gain in kinetic + potential + elastic energy plus what was
+dissipated, with the dissipated share in [0, stated maximum]. The gain is counted beyond what
+the same tank gains with its piston held at rest (`still_drift`): a lattice of particles
+settling lifts the fluid's centre of mass by a fraction of a millimetre, which in an 18 m flume
+is several J/m of potential energy that no piston put there.
 """
 
 import math
@@ -15,7 +18,7 @@ import numpy as np
 import pytest
 
 from sphwave.callbacks import InstabilityError
-from sphwave.particles import FLUID
+from sphwave.particles import FLUID, MOVING
 from sphwave.run import make_simulation
 from sphwave.scene import load_scene, scene_from_dict
 from sphwave.schedules import TimeInterval
@@ -44,20 +47,42 @@ def assert_invariants(sim, mass0, outdir, rho_band):
     assert not s.flume.in_plate(p.pos[f]).any()
     with h5py.File(Path(outdir) / "timeseries.h5") as h5:
         rho_min, rho_max = h5["diagnostics/rho_min"][:], h5["diagnostics/rho_max"][:]
-        energy = h5["diagnostics/kinetic_energy"][:] + h5["diagnostics/potential_energy"][:]
         work = h5["energy/piston_work"][:] if "energy" in h5 else np.zeros(1)
     rho0 = s.eos.rho0
     assert rho_min.min() > rho0 * (1 - rho_band) and rho_max.max() < rho0 * (1 + rho_band)
-    return energy, work
+    return total_energy(outdir), work
 
 
-def assert_energy_budget(energy, work, max_dissipated):
-    """0 <= dissipated = W - dE <= max_dissipated * W, with a slack of 2 % of W for the
-    trapezoidal work and the neglected elastic (compression) energy."""
-    w, de = work[-1], energy[-1] - energy[0]
+def total_energy(outdir):
+    """Kinetic + potential + elastic energy of the fluid, and the walls' elastic energy: the
+    sum the SPH equations conserve (physics/eos.py), J/m."""
+    with h5py.File(Path(outdir) / "timeseries.h5") as h5:
+        d = h5["diagnostics"]
+        return (d["kinetic_energy"][:] + d["potential_energy"][:] + d["elastic_energy"][:]
+                + d["wall_elastic_energy"][:])
+
+
+def still_drift(scene, outdir):
+    """The energy the same tank gains over the same time with its piston held where it starts:
+    the same particles and walls (the piston keeps its dynamic boundary), no work. Measured in
+    the 18 m flume at 10 ppd: +3.3 J/m by 4 s, the fluid's centre of mass lifted by 0.09 mm as
+    the lattice settles on the walls."""
+    sim = make_simulation(scene, outdir, progress=False)
+    sim.solver.piston = None  # held at rest: move_boundaries() leaves it, no power
+    sim.solver.particles.vel[sim.solver.particles.kind == MOVING] = 0.0
+    sim.run()
+    energy = total_energy(outdir)
+    return energy[-1] - energy[0]
+
+
+def assert_energy_budget(energy, work, max_dissipated, drift):
+    """0 <= dissipated = W - (dE - drift) <= max_dissipated * W, dE the gain in total energy
+    and drift the still tank's (`still_drift`), with a slack of 2 % of W for the trapezoidal
+    work and the face pressure interpolated half a spacing in front of the piston."""
+    w, de = work[-1], energy[-1] - energy[0] - drift
     assert w > 0
     dissipated = w - de
-    assert -0.02 * w <= dissipated <= max_dissipated * w, (w, de)
+    assert -0.02 * w <= dissipated <= max_dissipated * w, (w, de, drift)
 
 
 class FrontTracker:
@@ -142,9 +167,10 @@ def steep_scene(length, plate_start, end, dp):
 
 def test_steep_solitary_over_plate_c_short(tmp_path):
     """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
-    sim, mass0 = run(steep_scene(4.0, 1.5, 3.5, 0.02), tmp_path)
+    scene = steep_scene(4.0, 1.5, 3.5, 0.02)
+    sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, max_dissipated=0.5)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
 
 
 @pytest.mark.slow
@@ -154,9 +180,10 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
                    "dynamic-boundary density drift (README, Hard cases)",
                    raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
-    sim, mass0 = run(steep_scene(18.0, 8.0, 10.0, 0.01), tmp_path)
+    scene = steep_scene(18.0, 8.0, 10.0, 0.01)
+    sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, max_dissipated=0.5)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
 
 
 def impulsive_scene(end, dp):
@@ -169,9 +196,10 @@ def impulsive_scene(end, dp):
 def test_impulsive_piston_short(tmp_path):
     """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
     rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
-    sim, mass0 = run(impulsive_scene(1.5, 0.02), tmp_path)
+    scene = impulsive_scene(1.5, 0.02)
+    sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, max_dissipated=0.5)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
 
 
 @pytest.mark.slow
@@ -181,9 +209,10 @@ def test_impulsive_piston_short(tmp_path):
                    "(README, Hard cases)",
                    raises=InstabilityError)
 def test_impulsive_piston_full(tmp_path):
-    sim, mass0 = run(impulsive_scene(6.0, 0.01), tmp_path)
+    scene = impulsive_scene(6.0, 0.01)
+    sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, max_dissipated=0.5)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
 
 
 @pytest.mark.slow
@@ -197,7 +226,7 @@ def test_plate_at_free_surface_full(tmp_path):
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
     sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, max_dissipated=0.5)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
 
 
 @pytest.mark.slow

@@ -1,6 +1,15 @@
 """Tait equation of state (Batchelor 1967; Monaghan 1994), seed Sec. 2:
 
     p = B [(rho / rho0)^gamma - 1],   B = c0^2 rho0 / gamma,   c0 = coefsound sqrt(g depth).
+
+Its elastic energy per unit mass, e(rho) = int_rho0^rho p / rho'^2 drho' (de = p drho / rho^2,
+the work of compression), is
+
+    e = (B / rho0) [((rho / rho0)^(gamma - 1) - 1) / (gamma - 1) + rho0 / rho - 1].
+
+With the momentum equation's p_a/rho_a^2 + p_b/rho_b^2 and the continuity equation used here,
+kinetic + potential + sum m e(rho) over every particle (fluid and walls) is what the
+continuous-time SPH equations conserve (Monaghan 2005, Sec. 3.3).
 """
 
 from __future__ import annotations
@@ -23,6 +32,12 @@ class TaitEOS(NamedTuple):
     def density_at_pressure(self, p: np.ndarray | float) -> np.ndarray | float:
         """Inverse of the EOS: the density that gives pressure p (hydrostatic set-up)."""
         return self.rho0 * (1.0 + np.asarray(p) / self.b) ** (1.0 / self.gamma)
+
+    def elastic_energy(self, rho: np.ndarray) -> np.ndarray:
+        """e(rho) in J/kg (above): >= 0, zero at rho0."""
+        r = np.asarray(rho) / self.rho0
+        g1 = self.gamma - 1.0
+        return self.b / self.rho0 * ((r ** g1 - 1.0) / g1 + 1.0 / r - 1.0)
 
 
 @njit(cache=True, parallel=True)
