@@ -19,7 +19,7 @@ from numba import njit
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.particles import FLUID
-from sphwave.physics.filters import mls_value
+from sphwave.physics.mls import NO_MOMENTS, add_moments, mls_value
 from sphwave.physics.plate import ThinPlate, visible
 
 
@@ -54,8 +54,7 @@ def _fields(px, pz, xs, zs, vol, values, kern: Kernel, plate, out):
     for i in range(px.shape[0]):
         lo = np.searchsorted(xs, px[i] - reach)
         hi = np.searchsorted(xs, px[i] + reach)
-        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
-        s0 = s1 = s2 = 0.0
+        m = NO_MOMENTS
         for b in range(lo, hi):
             dx = px[i] - xs[b]
             dz = pz[i] - zs[b]
@@ -65,17 +64,8 @@ def _fields(px, pz, xs, zs, vol, values, kern: Kernel, plate, out):
             if plate is not None and not visible(plate, px[i], pz[i], xs[b], zs[b], FLUID):
                 continue
             vw = vol[b] * kernel_w(kern, np.sqrt(r2))
-            a00 += vw
-            a01 += vw * dx
-            a02 += vw * dz
-            a11 += vw * dx * dx
-            a12 += vw * dx * dz
-            a22 += vw * dz * dz
-            fw = vw * values[b]
-            s0 += fw
-            s1 += fw * dx
-            s2 += fw * dz
-        out[i] = mls_value(a00, a01, a02, a11, a12, a22, s0, s1, s2) if a00 > 0.0 else np.nan
+            m = add_moments(m, vw, vw * values[b], dx, dz)
+        out[i] = mls_value(m) if m[0] > 0.0 else np.nan
 
 
 @njit(cache=True)

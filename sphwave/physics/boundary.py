@@ -7,8 +7,8 @@ the continuity equation, so wherever the flow past it has a non-zero SPH diverge
 without limit (measured at the step's corner at A and under the plate's leading edge at C,
 README). Here each wall particle b has a ghost node g = r_b + d_b, its mirror image through
 the nearest point of the fluid region (through the corner point in a corner; geometry.py). At g
-a first-order consistent interpolation over the fluid alone (Liu & Liu 2006) gives the density
-and its gradient:
+a first-order consistent interpolation over the fluid alone (Liu & Liu 2006; physics/mls.py)
+gives the density and its gradient:
 
     A beta = s,   A = sum_f V_f W_gf phi phi^T,   s = sum_f m_f W_gf phi,
     phi = (1, (x_f - x_g) / h, (z_f - z_g) / h),
@@ -43,6 +43,7 @@ from numba import njit, prange
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import CellGrid, row_range
 from sphwave.particles import FIXED, FLUID, MOVING
+from sphwave.physics.mls import NO_MOMENTS, add_moments, linear_fit
 from sphwave.physics.plate import visible
 
 
@@ -74,8 +75,7 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
         ix = min(max(int(np.floor((xg - grid.x0) * inv_cell)), 0), grid.nx - 1)
         iz = min(max(int(np.floor((zg - grid.z0) * inv_cell)), 0), grid.nz - 1)
         cell = iz * grid.nx + ix
-        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
-        s0 = s1 = s2 = 0.0
+        m = NO_MOMENTS  # over the fluid: A and s = sum m W phi
         filled = 0.0  # sum V W over fluid and solid: < 1 where the support reaches the air
         for drow in range(-1, 2):
             lo, hi = row_range(cell_start, cell, drow, grid.nx, grid.nz)
@@ -89,42 +89,22 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
                                                      kind[b]):
                     continue
                 mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
-                vw = mw / rho[b]
-                filled += vw
-                if kind[b] != FLUID:
-                    continue
-                a00 += vw
-                a01 += vw * dx
-                a02 += vw * dz
-                a11 += vw * dx * dx
-                a12 += vw * dx * dz
-                a22 += vw * dz * dz
-                s0 += mw
-                s1 += mw * dx
-                s2 += mw * dz
+                filled += mw / rho[b]
+                if kind[b] == FLUID:
+                    m = add_moments(m, mw / rho[b], mw, dx, dz)
         if filled < mdbc.full:
             continue  # near the free surface: keep the density from continuity
-        rho[a] = _extrapolated(a00, a01, a02, a11, a12, a22, s0, s1, s2,
-                               -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+        rho[a] = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
 
 
 @njit(cache=True, inline="always")
-def _extrapolated(a00, a01, a02, a11, a12, a22, s0, s1, s2, ex, ez, mdbc):
-    """beta_0 + beta_1 ex + beta_2 ez with A beta = s (cofactors), (ex, ez) = (r_b - r_g) / h;
-    where det A < det_min, the value with the empty part of the support at p = 0. Never below
+def _extrapolated(m, ex, ez, mdbc):
+    """beta_0 + beta_1 ex + beta_2 ez (physics/mls.py), (ex, ez) = (r_b - r_g) / h; where
+    det A < det_min, the value with the empty part of the support at p = 0. Never below
     rho0."""
-    c00 = a11 * a22 - a12 * a12
-    c01 = a02 * a12 - a01 * a22
-    c02 = a01 * a12 - a02 * a11
-    det = a00 * c00 + a01 * c01 + a02 * c02
+    det, b0, b1, b2 = linear_fit(m)
     if det < mdbc.det_min:
-        value = mdbc.rho0 + s0 - mdbc.rho0 * a00  # the empty part of the support at p = 0
+        value = mdbc.rho0 + m[6] - mdbc.rho0 * m[0]  # the empty part of the support at p = 0
     else:
-        c11 = a00 * a22 - a02 * a02
-        c12 = a01 * a02 - a00 * a12
-        c22 = a00 * a11 - a01 * a01
-        b0 = c00 * s0 + c01 * s1 + c02 * s2
-        b1 = c01 * s0 + c11 * s1 + c12 * s2
-        b2 = c02 * s0 + c12 * s1 + c22 * s2
         value = (b0 + b1 * ex + b2 * ez) / det
     return max(value, mdbc.rho0)
