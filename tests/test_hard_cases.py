@@ -216,13 +216,10 @@ def test_impulsive_piston_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13: the fluid gains 45.0 J/m for 36.6 J/m "
-                   "of piston work (23 % from nowhere; dbc 44.8); the flume gains it with the "
-                   "plate at B or out of the way too (README, Hard cases)",
-                   raises=AssertionError)
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
-    the plate's edges, 10 particles per depth, to 13 s."""
+    the plate's edges, 10 particles per depth, to 13 s. Measured: W = 36.6 J/m, the tank's
+    gain 46.1 J/m of which 11.3 J/m the still tank's drift: 1.8 J/m (4.9 % of W) dissipated."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
     sim, mass0 = run(scene, tmp_path)
     energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
