@@ -18,6 +18,7 @@ def test_accuracy_ladder_writes_table_orders_and_plot(tmp_path):
     assert [r["ppd"] for r in rows] == [4, 6]
     assert rows[1]["particles"] > rows[0]["particles"] and rows[1]["wall_s"] > 0
     assert "order_celerity_error" in rows[1]
+    assert "order_celerity_error" in (tmp_path / "accuracy.md").read_text()
     for name in ("accuracy.csv", "accuracy.md", "accuracy.png", "accuracy.json"):
         assert (tmp_path / name).stat().st_size > 0
 

@@ -66,7 +66,9 @@ def _finish(rows: list[dict], outroot: Path) -> None:
             ok = ec and ef and ec > 0 and ef > 0
             fine[f"order_{k}"] = (math.log(ec / ef) / math.log(fine["ppd"] / coarse["ppd"])
                                   if ok else float("nan"))
-    write_table(rows, outroot, "accuracy", ["ppd", "particles", "wall_s", *errors],
+    shown = [c for k in errors for c in (k, f"order_{k}")]
+    write_table(rows, outroot, "accuracy", ["ppd", "particles", "steps", "wall_s", *shown],
+                "Errors are relative; order_X is the observed order of X from the rung above. "
                 "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for the "
                 "gauges; the finest rung for the plate's peak force.")
     _plot(rows, errors, outroot / "accuracy.png")
@@ -78,17 +80,26 @@ def _plot(rows: list[dict], errors: list[str], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    wall = [r["wall_s"] for r in rows]
-    for k in errors:
-        err = [r.get(k, float("nan")) for r in rows]
-        if any(e and e > 0 for e in err):
-            ax.loglog(wall, err, "o-", label=k)
-    for r in rows:
-        ax.annotate(f"{r['ppd']:g} ppd", (r["wall_s"], 1e-4), fontsize=7, rotation=90)
-    ax.set(xlabel="wall time (s, 2 cores)", ylabel="relative error",
-           title="what accuracy costs in time")
-    ax.legend(fontsize=6)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for ax, key, label in ((axes[0], "wall_s", "wall time (s, 2 cores)"),
+                           (axes[1], "particles", "particles")):
+        xs = [r[key] for r in rows]
+        for k in errors:
+            err = [r.get(k, float("nan")) for r in rows]
+            if any(e and e > 0 for e in err):
+                ax.loglog(xs, err, "o-", label=k)
+        for r in rows:
+            ax.annotate(f"{r['ppd']:g} ppd", (r[key], min(e for e in _all(rows, errors))),
+                        fontsize=7, rotation=90)
+        ax.set(xlabel=label)
+    axes[0].set(ylabel="relative error", title="what accuracy costs in time")
+    axes[1].set(title="and in particles")
+    axes[1].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def _all(rows: list[dict], errors: list[str]) -> list[float]:
+    """Every positive error in the table (for placing the labels)."""
+    return [r[k] for r in rows for k in errors if r.get(k) and r[k] > 0] or [1e-4]
