@@ -352,6 +352,15 @@ def _cross_check(s: Scene) -> None:
                 p.position,
                 f"top face at z = {top:g} m is above domain.height ({d.height:g})",
             )
+    if s.physics.boundary == "mdbc" and s.physics.density_filter == "none":
+        raise _invalid(
+            "physics.boundary",
+            "mdbc",
+            'needs a density filter (physics.density_filter = "mls" or "shepard"): without '
+            "one the ghost nodes copy the fluid's unfiltered density noise into the walls "
+            "and it grows (measured: still water at 20 ppd reached 51 % of sqrt(g h) in "
+            '0.5 s); use physics.boundary = "dbc" to run without a filter',
+        )
     if s.gauges:
         for x in s.gauges.x:
             if not 0 < x < d.length:

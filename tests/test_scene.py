@@ -353,3 +353,9 @@ def test_bad_toml_and_bad_value_name_the_file(tmp_path: Path) -> None:
     bad.write_text("[resolution]\ndp = -1\n")
     with pytest.raises(SceneError, match=r"bad\.toml: resolution\.dp = -1"):
         load_scene(bad)
+
+
+def test_ghost_node_walls_need_a_density_filter() -> None:
+    with pytest.raises(SceneError, match=r"physics\.boundary = 'mdbc': needs a density filter"):
+        scene_from_dict(_with("physics", density_filter="none"))
+    assert scene_from_dict(_with("physics", density_filter="none", boundary="dbc"))
