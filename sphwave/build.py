@@ -30,7 +30,12 @@ def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
     visc = ph.viscosity
     laminar = LaminarViscosity(scene.fluid.nu) if "laminar" in visc else None
     artificial = MonaghanArtificialViscosity(ph.alpha, c0, h) if "artificial" in visc else None
-    diffusion = MolteniColagrossi(ph.delta, h, c0) if ph.density_diffusion == "molteni" else None
+    diffusion = None
+    if ph.density_diffusion != "none":  # "fourtakas": the hydrostatic part is not diffused
+        slope = scene.fluid.rho0 * scene.fluid.gravity / c0**2
+        diffusion = MolteniColagrossi(ph.delta, h, c0,
+                                      slope if ph.density_diffusion == "fourtakas" else 0.0,
+                                      scene.fluid.rho0, scene.fluid.gamma)
     xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
     dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None

@@ -103,7 +103,7 @@ def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, ke
                     az += lf * dw
                 if fluid_b:
                     if diffusion is not None:
-                        dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, mb / rho_b,
+                        dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, mb / rho_b,
                                                       dx * gx + dz * gz, r2eta)
                     if xsph is not None:
                         xf = xsph_factor(xsph, mb, rho_a, rho_b, kernel_w(kern, r))

@@ -185,7 +185,7 @@ class Physics:
     density_filter: str = _choice("mls", "mls", "shepard", "none")
     filter_every: int = _int(30, ">= 1")
     xsph: float = _float(0.5, ">= 0", "<= 1")
-    density_diffusion: str = _choice("none", "none", "molteni")
+    density_diffusion: str = _choice("none", "none", "molteni", "fourtakas")
     delta: float = _float(0.1, ">= 0", "<= 1")
     # Monaghan's (1994) short-range force from a thin plate's particles (physics/repulsion.py);
     # only computed when the scene has a thin plate

@@ -1,5 +1,7 @@
 """Effects the scene does not name are None in the solver, so their code is compiled out."""
 
+import numpy as np
+
 from sphwave.build import build_solver, effects_from_scene
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.filters import MLSFilter, ShepardFilter
@@ -33,3 +35,27 @@ def test_plate_visibility_only_with_a_plate():
     no_plate = build_solver(scene_from_dict({"domain": {"length": 1.0},
                                              "resolution": {"dp": 0.04}}))
     assert no_plate.effects.plate is None
+
+
+def _diffusion_rate(kind):
+    """The density rate that delta-SPH adds to still water on its hydrostatic lattice."""
+    def drho(diffusion):
+        s = build_solver(scene_from_dict({"domain": {"length": 0.6}, "resolution": {"dp": 0.02},
+                                          "physics": {"density_diffusion": diffusion}}))
+        f = s.particles.kind == 0
+        return s.drho[f], s.particles.pos[f, 1]
+    base, z = drho("none")
+    return np.abs(drho(kind)[0] - base), z
+
+
+def test_fourtakas_leaves_hydrostatic_water_alone():
+    """Molteni-Colagrossi diffuses the hydrostatic density gradient where the kernel is cut (the
+    bed and the surface rows); the hydrostatic correction removes it. What is left is the
+    lattice's start, p = rho0 g (h - z), against the balance dp/dz = -rho g the correction
+    assumes: their slopes differ by rho/rho0 - 1 <= 1 % (at the bed), so the bar is 2 % of the
+    uncorrected term (measured: 0.8 %; the linearised correction without the density factor
+    left 5.0 %, and a flipped sign would double the term)."""
+    molteni, z = _diffusion_rate("molteni")
+    fourtakas, _ = _diffusion_rate("fourtakas")
+    assert molteni.max() > 0.0
+    assert fourtakas.max() < 0.02 * molteni.max()

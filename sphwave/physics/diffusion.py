@@ -1,7 +1,17 @@
 """Density diffusion (delta-SPH) of Molteni & Colagrossi (2009), fluid-fluid pairs only:
 
-    drho_a/dt += delta h c0 sum_b 2 (rho_b - rho_a) (r_ba . grad_a W_ab) / (|r_ab|^2 + eta^2) V_b
+    drho_a/dt += delta h c0 sum_b 2 (rho_b - rho_a - rho^H_ba) (r_ba . grad_a W_ab)
+                 / (|r_ab|^2 + eta^2) V_b
+
 so that a particle denser than its neighbours loses density (a discrete Laplacian of rho).
+`density_diffusion = "molteni"` is the original, rho^H = 0. It diffuses the hydrostatic density
+gradient too, wherever the kernel is cut (at the bed and the surface): measured in the 18 m flume
+with the ghost-node walls, the fluid sank into the bed (-128 J/m of potential energy in 2 s).
+`"fourtakas"` subtracts the hydrostatic part (Fourtakas et al. 2019, Comput. Fluids 190,
+346-361), so that only the dynamic density is diffused and still water is left alone. Here
+rho^H_ba = rho^H(z_b) - rho^H(z_a) = (rho g / c^2) (z_a - z_b), the hydrostatic balance
+dp/dz = -rho g through the Tait EOS (c^2 = c0^2 (rho/rho0)^(gamma-1)) at the pair's mean
+density: (rho g / c^2) = (rho0 g / c0^2) (rho/rho0)^(2-gamma).
 """
 
 from __future__ import annotations
@@ -15,12 +25,20 @@ class MolteniColagrossi(NamedTuple):
     delta: float
     h: float
     c0: float
+    drho_dz: float = 0.0  # rho0 g / c0^2 with the hydrostatic correction, else 0
+    rho0: float = 1000.0
+    gamma: float = 7.0
 
 
 @njit(cache=True, inline="always")
 def molteni_colagrossi_term(
-    diff: MolteniColagrossi, rho_a: float, rho_b: float, vol_b: float, r_dot_gradw: float,
-    r2eta: float,
+    diff: MolteniColagrossi, rho_a: float, rho_b: float, dz: float, vol_b: float,
+    r_dot_gradw: float, r2eta: float,
 ) -> float:
-    # r_ab . grad_a W < 0, so (rho_a - rho_b) * it pulls rho_a towards rho_b.
-    return diff.delta * diff.h * diff.c0 * 2.0 * (rho_a - rho_b) * r_dot_gradw / r2eta * vol_b
+    # r_ab . grad_a W < 0, so (rho_a - rho_b) * it pulls rho_a towards rho_b; dz = z_a - z_b,
+    # and a hydrostatic rho_a - rho_b = -drho_dz dz gives no diffusion.
+    dyn = rho_a - rho_b
+    if diff.drho_dz != 0.0:
+        mean = 0.5 * (rho_a + rho_b) / diff.rho0
+        dyn += diff.drho_dz * mean ** (2.0 - diff.gamma) * dz
+    return diff.delta * diff.h * diff.c0 * 2.0 * dyn * r_dot_gradw / r2eta * vol_b
