@@ -74,7 +74,8 @@ def test_spurious_currents_stay_small(tank, request):
     boundary (the default): 1.04 % of sqrt(g h) at t = 0.65 s, at a wall-surface corner
     (0.89 % after 0.8 s, 0.48 % after 4 s; the seed's dynamic boundary: 1.7 % at 4.9 s, in the
     bulk); with alpha = 0.01 added, 0.49 %. The first is a known shortfall, kept visible as
-    a strict xfail."""
+    a strict xfail (at 20 particles per depth laminar alone grows to 3.4 % by 5 s, alpha =
+    0.01 holds 0.16 %: README, Still water)."""
     sim, _, speeds = tank
     if sim.solver.effects.artificial is None:
         request.applymarker(pytest.mark.xfail(
