@@ -85,6 +85,16 @@ def assert_energy_budget(energy, work, max_dissipated, drift):
     assert -0.02 * w <= dissipated <= max_dissipated * w, (w, de, drift)
 
 
+def check_piston_case(scene, outdir):
+    """Run a scene with a moving piston: every invariant, the density within 5 % of rho0
+    (the hydrostatic compression is g h / c0^2 = 1 % at the bed, a wave adds g H / c0^2, 0.5 %
+    at H/h = 0.5, a water hammer u / c0, 1.4 % at 0.2 m/s: 5 % leaves room for slamming
+    peaks), and the budget with at most half of the piston's work dissipated."""
+    sim, mass0 = run(scene, outdir)
+    energy, work = assert_invariants(sim, mass0, outdir, rho_band=0.05)
+    assert_energy_budget(energy, work, 0.5, still_drift(scene, Path(outdir) / "still"))
+
+
 class FrontTracker:
     """Dam-break front: the leading fluid particle's x plus dp/2 (its own extent)."""
 
@@ -168,9 +178,7 @@ def steep_scene(length, plate_start, end, dp):
 def test_steep_solitary_over_plate_c_short(tmp_path):
     """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
     scene = steep_scene(4.0, 1.5, 3.5, 0.02)
-    sim, mass0 = run(scene, tmp_path)
-    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
+    check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
@@ -181,9 +189,7 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
                    raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
     scene = steep_scene(18.0, 8.0, 10.0, 0.01)
-    sim, mass0 = run(scene, tmp_path)
-    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
+    check_piston_case(scene, tmp_path)
 
 
 def impulsive_scene(end, dp):
@@ -197,9 +203,7 @@ def test_impulsive_piston_short(tmp_path):
     """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
     rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
     scene = impulsive_scene(1.5, 0.02)
-    sim, mass0 = run(scene, tmp_path)
-    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
+    check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
@@ -210,9 +214,7 @@ def test_impulsive_piston_short(tmp_path):
                    raises=InstabilityError)
 def test_impulsive_piston_full(tmp_path):
     scene = impulsive_scene(6.0, 0.01)
-    sim, mass0 = run(scene, tmp_path)
-    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
+    check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
@@ -221,9 +223,7 @@ def test_plate_at_free_surface_full(tmp_path):
     the plate's edges, 10 particles per depth, to 13 s. Measured: W = 36.6 J/m, the tank's
     gain 46.1 J/m of which 11.3 J/m the still tank's drift: 1.8 J/m (4.9 % of W) dissipated."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
-    sim, mass0 = run(scene, tmp_path)
-    energy, work = assert_invariants(sim, mass0, tmp_path, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, tmp_path / "still"))
+    check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
