@@ -89,9 +89,10 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
                                                      kind[b]):
                     continue
                 mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
-                filled += mw / rho[b]
+                vw = mw / rho[b]
+                filled += vw
                 if kind[b] == FLUID:
-                    m = add_moments(m, mw / rho[b], mw, dx, dz)
+                    m = add_moments(m, vw, mw, dx, dz)
         if filled < mdbc.full:
             continue  # near the free surface: keep the density from continuity
         rho[a] = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
