@@ -3,8 +3,14 @@
 Runs the case at each resolution (particles per depth, ppd = depth / dp) and tabulates error
 metrics beside wall time and particle count, with the observed order of convergence between
 rungs, p = log(e_coarse / e_fine) / log(ppd_fine / ppd_coarse). The reference is stated in
-the table: solitary-wave theory for a flume (crest height H, celerity sqrt(g (h + H)), the
-sech^2 shape), and the finest rung (self-convergence) for the plate's peak force.
+the table:
+- a flume (no plate): solitary-wave theory (crest height H, celerity sqrt(g (h + H)), the
+  first-order sech^2 shape);
+- a plate: the finest rung (self-convergence), for the crest height at each gauge and the
+  peak wave force and pressure (0.1-s running means, as in `sphwave study plate-positions`);
+  theory does not hold over a plate. With three rungs at a constant ratio r the finest row
+  also carries Richardson's order from the values themselves,
+  p = log(|v1 - v2| / |v2 - v3|) / log r, which does not take the finest rung as exact.
 """
 
 from __future__ import annotations
@@ -14,13 +20,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import h5py
-import numpy as np
-
 from sphwave.analysis.validate import gauge_metrics
 from sphwave.io.tables import write_table
 from sphwave.run import make_simulation
 from sphwave.scene import Scene
+from sphwave.study import position_metrics
 
 
 def _rung(scene: Scene, ppd: float, outdir: Path, progress: bool) -> dict:
@@ -31,16 +35,27 @@ def _rung(scene: Scene, ppd: float, outdir: Path, progress: bool) -> dict:
     start = time.perf_counter()
     sim.run()
     wall = time.perf_counter() - start
-    m = gauge_metrics(outdir)
     row = {"ppd": ppd, "dp": dp, "particles": sim.solver.particles.n, "steps": sim.steps,
-           "wall_s": wall, "celerity_error": abs(m["celerity_first_to_last_error"])}
+           "wall_s": wall}
+    row.update(_plate_values(outdir, scene) if scene.plate else _theory_errors(outdir))
+    return row
+
+
+def _theory_errors(outdir: Path) -> dict:
+    m = gauge_metrics(outdir)
+    row = {"celerity_error": abs(m["celerity_first_to_last_error"])}
     for g in m["gauges"]:
         row[f"crest_error_x{g['x']:g}"] = abs(g["crest_height_over_H"] - 1.0)
         row[f"shape_error_x{g['x']:g}"] = g["shape_error_first_order"]
-    if scene.plate is not None:
-        with h5py.File(outdir / "timeseries.h5") as f:
-            force = f["plate/force_z"][:]
-        row["peak_force_N_per_m"] = float(np.max(force - force[0]))
+    return row
+
+
+def _plate_values(outdir: Path, scene: Scene) -> dict:
+    """The values whose self-convergence the plate ladder measures."""
+    m = position_metrics(outdir, scene)
+    row = {f"crest_x{g['x']:g}": g["crest_height"] for g in gauge_metrics(outdir)["gauges"]}
+    row["peak_force_N_per_m"] = m["max_wave_force_N_per_m"]
+    row["peak_pressure_Pa"] = m["max_wave_pressure_Pa"]
     return row
 
 
@@ -55,23 +70,45 @@ def accuracy_ladder(scene: Scene, ppds: list[float], outroot: Path,
 
 
 def _finish(rows: list[dict], outroot: Path) -> None:
-    if "peak_force_N_per_m" in rows[0]:  # self-convergence against the finest rung
-        ref = rows[-1]["peak_force_N_per_m"]
+    values = [k for k in rows[0]  # a plate's
+              if k.startswith(("crest_x", "peak_")) and "_error" not in k]
+    for k in values:  # self-convergence against the finest rung
         for r in rows:
-            r["peak_force_error_vs_finest"] = abs(r["peak_force_N_per_m"] / ref - 1.0)
+            r[f"{k}_error_vs_finest"] = abs(r[k] / rows[-1][k] - 1.0)
     errors = [k for k in rows[0] if k.endswith("_error") or "_error_" in k]
     for coarse, fine in zip(rows, rows[1:], strict=False):
         for k in errors:
-            ec, ef = coarse.get(k), fine.get(k)
-            ok = ec and ef and ec > 0 and ef > 0
-            fine[f"order_{k}"] = (math.log(ec / ef) / math.log(fine["ppd"] / coarse["ppd"])
-                                  if ok else float("nan"))
+            fine[f"order_{k}"] = _order(coarse.get(k), fine.get(k), fine["ppd"] / coarse["ppd"])
+    if len(rows) >= 3:
+        for k in values:
+            rows[-1][f"richardson_order_{k}"] = richardson_order(
+                [r[k] for r in rows[-3:]], [r["ppd"] for r in rows[-3:]])
     shown = [c for k in errors for c in (k, f"order_{k}")]
+    shown += [f"richardson_order_{k}" for k in values if len(rows) >= 3]
     write_table(rows, outroot, "accuracy", ["ppd", "particles", "steps", "wall_s", *shown],
                 "Errors are relative; order_X is the observed order of X from the rung above. "
-                "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for the "
-                "gauges; the finest rung for the plate's peak force.")
+                "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for a "
+                "flume; the finest rung for a plate (richardson_order_X: from the three "
+                "finest values, not taking the finest as exact).")
     _plot(rows, errors, outroot / "accuracy.png")
+
+
+def _order(coarse: float | None, fine: float | None, ratio: float) -> float:
+    if coarse and fine and coarse > 0 and fine > 0:
+        return math.log(coarse / fine) / math.log(ratio)
+    return float("nan")
+
+
+def richardson_order(values: list[float], ppds: list[float]) -> float:
+    """Observed order from three rungs at a constant refinement ratio r:
+    p = log(|v1 - v2| / |v2 - v3|) / log r (nan when the ratio is not constant, or the
+    differences do not shrink monotonically in sign)."""
+    v1, v2, v3 = values
+    r1, r2 = ppds[1] / ppds[0], ppds[2] / ppds[1]
+    d1, d2 = v1 - v2, v2 - v3
+    if not math.isclose(r1, r2, rel_tol=1e-9) or d1 == 0 or d2 == 0 or d1 * d2 < 0:
+        return float("nan")
+    return math.log(d1 / d2) / math.log(r1)
 
 
 def _plot(rows: list[dict], errors: list[str], path: Path) -> None:
@@ -94,7 +131,8 @@ def _plot(rows: list[dict], errors: list[str], path: Path) -> None:
         ax.set(xlabel=label)
     axes[0].set(ylabel="relative error", title="what accuracy costs in time")
     axes[1].set(title="and in particles")
-    axes[1].legend(fontsize=6)
+    if axes[1].get_legend_handles_labels()[0]:  # none while the finest rung is alone
+        axes[1].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
