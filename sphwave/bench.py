@@ -2,7 +2,9 @@
 
 The standard scene is the seed's flume trimmed to 18 m with the Goring piston running and the
 full physics of the seed (laminar viscosity, XSPH, MLS every 30 steps, symplectic, h = 1.3 dp).
-Compilation is excluded (a warm-up step runs first); the timed part is `steps` full steps.
+Compilation is excluded: a coarse copy of the same scene first runs past the first density
+filter and wall reset, which compile (or load from the cache) only when they first fire. The
+timed part is `steps` full steps.
 """
 
 from __future__ import annotations
@@ -13,24 +15,20 @@ import time
 import tracemalloc
 
 from sphwave.build import build_solver
-from sphwave.scene import load_scene, scene_from_dict
+from sphwave.scene import apply_overrides, load_scene, scene_from_dict
 
 STANDARD = {"name": "bench", "domain": {"length": 18.0}, "wavemaker": {"height": 0.024}}
 
 
 def run_benchmark(dps: list[float], steps: int, case: str | None = None,
                   overrides: list[str] | tuple = ()) -> list[dict]:
-    warm = build_solver(scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.04}}))
-    warm.step()  # compile first, so that neither timing nor memory counts it
+    coarse = _scene(case, [*overrides, "resolution.dp=0.05"])
+    warm = build_solver(coarse)
+    for _ in range(coarse.physics.filter_every + 2):  # compile first, so that neither
+        warm.step()  # timing nor memory counts it
     results = []
     for dp in dps:
-        ov = [*overrides, f"resolution.dp={dp}"]
-        if case:
-            scene = load_scene(case, ov)
-        else:
-            from sphwave.scene import apply_overrides
-
-            scene = scene_from_dict(apply_overrides(STANDARD, ov))
+        scene = _scene(case, [*overrides, f"resolution.dp={dp}"])
         tracemalloc.start()
         solver = build_solver(scene)
         solver.step()
@@ -51,3 +49,9 @@ def run_benchmark(dps: list[float], steps: int, case: str | None = None,
               f"arrays {row['peak_array_MiB']:.1f} MiB, process RSS {rss:.0f} MiB",
               file=sys.stdout, flush=True)
     return results
+
+
+def _scene(case: str | None, overrides: list[str]):
+    if case:
+        return load_scene(case, overrides)
+    return scene_from_dict(apply_overrides(STANDARD, overrides))

@@ -83,14 +83,14 @@ def _finish(rows: list[dict], outroot: Path) -> None:
         for k in values:
             rows[-1][f"richardson_order_{k}"] = richardson_order(
                 [r[k] for r in rows[-3:]], [r["ppd"] for r in rows[-3:]])
-    shown = [c for k in errors for c in (k, f"order_{k}")]
+    shown = [*values, *(c for k in errors for c in (k, f"order_{k}"))]
     shown += [f"richardson_order_{k}" for k in values if len(rows) >= 3]
     write_table(rows, outroot, "accuracy", ["ppd", "particles", "steps", "wall_s", *shown],
                 "Errors are relative; order_X is the observed order of X from the rung above. "
                 "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for a "
                 "flume; the finest rung for a plate (richardson_order_X: from the three "
                 "finest values, not taking the finest as exact).")
-    _plot(rows, errors, outroot / "accuracy.png")
+    _plot(rows, errors, values, outroot / "accuracy.png")
 
 
 def _order(coarse: float | None, fine: float | None, ratio: float) -> float:
@@ -111,33 +111,33 @@ def richardson_order(values: list[float], ppds: list[float]) -> float:
     return math.log(d1 / d2) / math.log(r1)
 
 
-def _plot(rows: list[dict], errors: list[str], path: Path) -> None:
+def _plot(rows: list[dict], errors: list[str], values: list[str], path: Path) -> None:
+    """Error against wall time and particle count (log-log) for a flume. For a plate, whose
+    reference is its own finest rung, each value divided by the finest one instead: a zero
+    error has no place on a log axis, and the drift between rungs is what shows."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    curves = ({k: [r[k] / rows[-1][k] for r in rows] for k in values} if values else
+              {k: [r.get(k) if r.get(k) else float("nan") for r in rows] for k in errors})
     for ax, key, label in ((axes[0], "wall_s", "wall time (s, 2 cores)"),
                            (axes[1], "particles", "particles")):
         xs = [r[key] for r in rows]
-        for k in errors:
-            err = [r.get(k, float("nan")) for r in rows]
-            if any(e and e > 0 for e in err):
-                ax.loglog(xs, err, "o-", label=k)
-        for r in rows:
-            ax.annotate(f"{r['ppd']:g} ppd", (r[key], min(e for e in _all(rows, errors))),
+        for k, ys in curves.items():
+            if not all(math.isnan(y) for y in ys):
+                (ax.semilogx if values else ax.loglog)(xs, ys, "o-", label=k)
+        for r, x in zip(rows, xs, strict=True):
+            ax.annotate(f"{r['ppd']:g} ppd", (x, 0.02), xycoords=("data", "axes fraction"),
                         fontsize=7, rotation=90)
         ax.set(xlabel=label)
-    axes[0].set(ylabel="relative error", title="what accuracy costs in time")
+    axes[0].set(ylabel="value / finest rung's" if values else "relative error",
+                title="what accuracy costs in time")
     axes[1].set(title="and in particles")
     if axes[1].get_legend_handles_labels()[0]:  # none while the finest rung is alone
         axes[1].legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-
-def _all(rows: list[dict], errors: list[str]) -> list[float]:
-    """Every positive error in the table (for placing the labels)."""
-    return [r[k] for r in rows for k in errors if r.get(k) and r[k] > 0] or [1e-4]
