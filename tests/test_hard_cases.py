@@ -227,10 +227,10 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 with dbc (not rerun with mdbc): quiet "
-                   "(< 1 % sqrt(g h)) for 8 s, then "
-                   "the fluid under the plate goes unstable: 5 % at 13 s, 25 % at 14.4 s, "
-                   "rho up to 1021.8 (README, Hard cases)", raises=AssertionError)
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc: density band and plate "
+                   "hold for 30 s, quiet (0.2-0.6 % sqrt(g h)) from 2 to 18 s, but bursts of "
+                   "2.45 % at 19.3 s at the wall-surface corners and 1.37 % at 28.9 s under "
+                   "the plate's ends (README, Hard cases)", raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
     sqrt(g h) after settling, no particle settling through the plate."""
