@@ -1,7 +1,8 @@
 """Benchmark: particle-steps per second and peak memory of a standard 2D scene.
 
 The standard scene is the seed's flume trimmed to 18 m with the Goring piston running and the
-full physics of the seed (laminar viscosity, XSPH, MLS every 30 steps, symplectic, h = 1.3 dp).
+default physics: the seed's effects (laminar viscosity, XSPH, MLS every 30 steps, symplectic)
+with Wendland C2 at h = 2 dp and the ghost-node walls; override any key to compare.
 Compilation is excluded: a coarse copy of the same scene first runs past the first density
 filter and wall reset, which compile (or load from the cache) only when they first fire. The
 timed part is `steps` full steps.

@@ -140,7 +140,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_run)
 
     bench = sub.add_parser("bench", help="particle-steps/s and peak memory of a standard scene")
-    bench.add_argument("--case", default=None, help="scene (default: the built-in still tank)")
+    bench.add_argument("--case", default=None,
+                       help="scene (default: the seed's flume trimmed to 18 m, piston running)")
     bench.add_argument("--dp", type=float, nargs="+", default=[0.02, 0.01])
     bench.add_argument("--steps", type=int, default=200)
     bench.add_argument("overrides", nargs="*", help="scene overrides")
