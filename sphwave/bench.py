@@ -25,8 +25,8 @@ def run_benchmark(dps: list[float], steps: int, case: str | None = None,
                   overrides: list[str] | tuple = ()) -> list[dict]:
     coarse = _scene(case, [*overrides, "resolution.dp=0.05"])
     warm = build_solver(coarse)
-    for _ in range(coarse.physics.filter_every + 2):  # compile first, so that neither
-        warm.step()  # timing nor memory counts it
+    for _ in range(min(coarse.physics.filter_every, steps) + 2):  # compile first, so that
+        warm.step()  # neither timing nor memory counts it
     results = []
     for dp in dps:
         scene = _scene(case, [*overrides, f"resolution.dp={dp}"])

@@ -101,8 +101,8 @@ def _order(coarse: float | None, fine: float | None, ratio: float) -> float:
 
 def richardson_order(values: list[float], ppds: list[float]) -> float:
     """Observed order from three rungs at a constant refinement ratio r:
-    p = log(|v1 - v2| / |v2 - v3|) / log r (nan when the ratio is not constant, or the
-    differences do not shrink monotonically in sign)."""
+    p = log(|v1 - v2| / |v2 - v3|) / log r; negative when the differences grow, nan when
+    the ratio is not constant or the differences change sign (the values oscillate)."""
     v1, v2, v3 = values
     r1, r2 = ppds[1] / ppds[0], ppds[2] / ppds[1]
     d1, d2 = v1 - v2, v2 - v3
