@@ -182,10 +182,10 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 with physics.boundary = dbc (not rerun "
-                   "with mdbc): at 20 ppd the watchdog stops it at t = 7.19 s, a fluid particle "
-                   "in the bed's first boundary row under the plate (x = 9.12 m): "
-                   "dynamic-boundary density drift (README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc: at 20 ppd the watchdog "
+                   "stops it at t = 7.07 s, a fluid particle sinking into the bed at x = 0.37 m, "
+                   "within the piston's stroke, where the bed keeps the dynamic boundary "
+                   "(dbc: 7.19 s, under the plate; README, Hard cases)",
                    raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
     scene = steep_scene(18.0, 8.0, 10.0, 0.01)
