@@ -6,15 +6,15 @@ import math
 
 from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
-from sphwave.particles import Particles
+from sphwave.particles import FIXED, MOVING, PLATE_BOTTOM, PLATE_TOP, Particles
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
-from sphwave.physics.repulsion import LennardJonesRepulsion
+from sphwave.physics.repulsion import LennardJonesRepulsion, kind_mask
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.scene import Scene
+from sphwave.scene import Physics, Scene
 from sphwave.solver import Effects, Solver
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
@@ -57,15 +57,27 @@ def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:
     return particles, flume, eos
 
 
+def repelling_kinds(physics: Physics, has_plate: bool) -> int:
+    """Bit mask of the boundary kinds with the Lennard-Jones force (physics/repulsion.py);
+    0 for none, and then it is not computed."""
+    kinds = []
+    if has_plate and physics.plate_repulsion == "lennard_jones":
+        kinds += [PLATE_TOP, PLATE_BOTTOM]
+    if physics.wall_repulsion == "lennard_jones":
+        kinds += [FIXED, MOVING]
+    return kind_mask(*kinds)
+
+
 def build_solver(scene: Scene) -> Solver:
     d, res, fl = scene.domain, scene.resolution, scene.fluid
     h = res.coefh * res.dp
     particles, flume, eos = build_geometry(scene)
     c0 = eos.c0
     effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
-    if flume.plate is not None and scene.physics.plate_repulsion == "lennard_jones":
+    kinds = repelling_kinds(scene.physics, flume.plate is not None)
+    if kinds:
         strength = 5.0 * fl.gravity * d.depth
-        effects = effects._replace(repulsion=LennardJonesRepulsion(res.dp, strength))
+        effects = effects._replace(repulsion=LennardJonesRepulsion(res.dp, strength, kinds))
     piston = None
     wm = scene.wavemaker
     if wm is not None and wm.kind == "goring_piston":

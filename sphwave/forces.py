@@ -18,10 +18,10 @@ from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
 from sphwave.neighbors import row_range
-from sphwave.particles import FLUID, PLATE_TOP
+from sphwave.particles import FLUID
 from sphwave.physics.diffusion import molteni_colagrossi_term
 from sphwave.physics.plate import visible
-from sphwave.physics.repulsion import repulsion_factor
+from sphwave.physics.repulsion import repels, repulsion_factor
 from sphwave.physics.viscosity import artificial_factor, laminar_factor
 from sphwave.physics.xsph import xsph_factor
 
@@ -93,7 +93,7 @@ def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, ke
                     pf += artificial_factor(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
                 ax += pf * gx
                 az += pf * gz
-                if repulsion is not None and kind[b] >= PLATE_TOP:
+                if repulsion is not None and repels(repulsion, kind[b]):
                     rf = repulsion_factor(repulsion, r2)
                     ax += rf * dx
                     az += rf * dz

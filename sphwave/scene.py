@@ -190,6 +190,9 @@ class Physics:
     # Monaghan's (1994) short-range force from a thin plate's particles (physics/repulsion.py);
     # only computed when the scene has a thin plate
     plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
+    # the same force from the bed, the end wall and the piston: for impulsive and steep
+    # pistons, where the dynamic boundary lets fluid in (README, Hard cases)
+    wall_repulsion: str = _choice("none", "none", "lennard_jones")
     # wall particles' density: "dbc" by continuity only (the seed; Crespo et al. 2007), "mdbc"
     # also reset every filter_every steps from the fluid at a mirrored ghost node (English et
     # al. 2021; physics/boundary.py). mdbc by default: the seed's drifts (README, Plate).

@@ -1,6 +1,7 @@
 """Effects the scene does not name are None in the solver, so their code is compiled out."""
 
 import numpy as np
+import pytest
 
 from sphwave.build import build_solver, effects_from_scene
 from sphwave.physics.boundary import ModifiedDBC
@@ -59,3 +60,43 @@ def test_fourtakas_leaves_hydrostatic_water_alone():
     fourtakas, _ = _diffusion_rate("fourtakas")
     assert molteni.max() > 0.0
     assert fourtakas.max() < 0.02 * molteni.max()
+
+
+def _lj_solver(wall_repulsion, drop=0.0):
+    """A 0.4 m tank at dp = 0.02; `drop` moves the fluid particle nearest the bed's middle
+    that far down, towards the bed's first row (dp below it on the lattice)."""
+    s = build_solver(scene_from_dict({"domain": {"length": 0.4}, "resolution": {"dp": 0.02},
+                                      "physics": {"wall_repulsion": wall_repulsion}}))
+    p = s.particles
+    if drop:
+        a = np.argmin(np.abs(p.pos[:, 0] - 0.21) + p.pos[:, 1] + 10.0 * (p.kind != 0))
+        p.pos[a, 1] -= drop
+        s.sort()
+        s.rates()
+        return s, np.flatnonzero(np.isclose(s.particles.pos[:, 0], 0.21)
+                                 & np.isclose(s.particles.pos[:, 1], 0.01 - drop))[0]
+    return s, None
+
+
+def test_wall_repulsion_is_named_by_the_scene():
+    """Absent by default (no plate: no repulsion at all); named, it comes from the bed, the
+    end wall and the piston only."""
+    from sphwave.particles import FIXED, MOVING, PLATE_TOP
+
+    assert _lj_solver("none")[0].effects.repulsion is None
+    rep = _lj_solver("lennard_jones")[0].effects.repulsion
+    assert rep.kinds == (1 << FIXED) | (1 << MOVING) and not rep.kinds & (1 << PLATE_TOP)
+
+
+def test_wall_repulsion_acts_only_closer_than_dp():
+    """On the starting lattice every fluid particle is at least dp from a wall particle, so
+    the rates are bit for bit those without it; a particle moved to half a spacing above the
+    bed's first row is pushed up by Monaghan's force, D [(r0/r)^12 - (r0/r)^4] / r =
+    9.81 (4096 - 16) / 0.01 = 4.0e6 m/s^2 from the particle under it alone."""
+    off, _ = _lj_solver("none")
+    on, _ = _lj_solver("lennard_jones")
+    np.testing.assert_array_equal(off.acc, on.acc)
+    off, a = _lj_solver("none", drop=0.01)
+    on, b = _lj_solver("lennard_jones", drop=0.01)
+    push = on.acc[b, 1] - off.acc[a, 1]
+    assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=0.02)

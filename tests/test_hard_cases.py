@@ -17,10 +17,9 @@ import h5py
 import numpy as np
 import pytest
 
-from sphwave.callbacks import InstabilityError
 from sphwave.particles import FLUID, MOVING
 from sphwave.run import make_simulation
-from sphwave.scene import load_scene, scene_from_dict
+from sphwave.scene import load_scene
 from sphwave.schedules import TimeInterval
 
 CASES = Path(__file__).parents[1] / "cases"
@@ -166,55 +165,45 @@ def test_dam_break_full(tmp_path):
     check_dam_break_front(tracker, scene.resolution.dp / A)
 
 
-def steep_scene(length, plate_start, end, dp):
-    return scene_from_dict({
-        "name": "steep", "domain": {"length": length}, "resolution": {"dp": dp},
-        "wavemaker": {"height": 0.1}, "time": {"end": end},
-        "plate": {"position": "C", "start": plate_start, "length": 1.0},
-        "gauges": {"x": [plate_start - 0.5, plate_start + 0.5]},
-        "output": {"interval": 0.5, "vtu": False}})
+def steep_scene(*overrides):
+    return load_scene(CASES / "steep_solitary_plate.toml", ["output.vtu=false", *overrides])
 
 
 def test_steep_solitary_over_plate_c_short(tmp_path):
     """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
-    scene = steep_scene(4.0, 1.5, 3.5, 0.02)
+    scene = steep_scene("domain.length=4.0", "plate.start=1.5", "gauges.x=[1.0,2.0]",
+                        "time.end=3.5", "resolution.dp=0.02")
     check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc: at 20 ppd the watchdog "
-                   "stops it at t = 7.07 s, a fluid particle sinking into the bed at x = 0.37 m, "
-                   "within the piston's stroke, where the bed keeps the dynamic boundary "
-                   "(dbc: 7.19 s, under the plate; README, Hard cases)",
-                   raises=InstabilityError)
 def test_steep_solitary_over_plate_c_full(tmp_path):
-    scene = steep_scene(18.0, 8.0, 10.0, 0.01)
-    check_piston_case(scene, tmp_path)
+    """20 ppd, 18 m, to 10 s, with the walls' Lennard-Jones force the scene names (without
+    it the watchdog stopped it at 7.07 s, a fluid particle sinking into the bed by the
+    stopped piston's foot). Measured 2026-12-14: density 956-1032 kg/m^3, W = 100.8 J/m,
+    gain 90.3 J/m, the still twin's drift 29.7 J/m: 40.2 J/m (39.9 %)
+    of W dissipated. The drift is mostly the 20-ppd still-water growth at cfl 0.2 (README,
+    Still water): the twin's largest speed reaches 0.13 m/s by 10 s."""
+    check_piston_case(steep_scene(), tmp_path)
 
 
-def impulsive_scene(end, dp):
-    return scene_from_dict({
-        "name": "impulsive", "domain": {"length": 2.0}, "resolution": {"dp": dp},
-        "wavemaker": {"kind": "impulsive", "speed": 0.2, "duration": 0.5},
-        "time": {"end": end}, "output": {"interval": 0.5, "vtu": False}})
+def impulsive_scene(*overrides):
+    return load_scene(CASES / "impulsive_piston.toml", ["output.vtu=false", *overrides])
 
 
 def test_impulsive_piston_short(tmp_path):
     """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
     rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
-    scene = impulsive_scene(1.5, 0.02)
+    scene = impulsive_scene("time.end=1.5", "resolution.dp=0.02")
     check_piston_case(scene, tmp_path)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-13 (mdbc; the piston keeps the dynamic "
-                   "boundary): at 20 ppd the watchdog stops it at t = 2.63 s, a fluid particle "
-                   "0.3 dp from the piston's first column (z = 0.078 m); dbc: 2.62 s "
-                   "(README, Hard cases)",
-                   raises=InstabilityError)
 def test_impulsive_piston_full(tmp_path):
-    scene = impulsive_scene(6.0, 0.01)
-    check_piston_case(scene, tmp_path)
+    """20 ppd to 6 s, with the walls' Lennard-Jones force the scene names (without it the
+    watchdog stopped it at 2.63 s, a fluid particle in the piston's first column). Measured
+    2026-12-14: W = 27.6 J/m, gain 23.2 J/m, drift 0.7 J/m: 5.1 J/m (18.6 %) dissipated."""
+    check_piston_case(impulsive_scene(), tmp_path)
 
 
 @pytest.mark.slow

@@ -1,10 +1,17 @@
 """`LennardJonesRepulsion` (Monaghan 1994, J. Comput. Phys. 110, Sec. 4): a short-range force
-from the thin plate's particles that keeps fluid out of a knife-edge end.
+from boundary particles that keeps fluid out of a solid where the dynamic boundary's pressure
+cannot.
 
-A dynamic boundary repels by the pressure its particles build up as fluid compresses them;
-the end of a plate one or two particles thick has too few particles to build it, and a wave
-pressing on the end pushes fluid into it. Within r0 = dp of a plate particle (closer than
-the lattice spacing, so still water never feels it) the fluid gets
+A dynamic boundary repels by the pressure its particles build up as fluid compresses them.
+Two places where that is too weak or too slow (measured, README):
+  - the end of a thin plate one or two particles thick, with too few particles to build it
+    (`physics.plate_repulsion`, on by default);
+  - a piston that starts or stops impulsively and the bed at its foot: the water hammer
+    pushes the first fluid rows to within 0.4 dp of the piston, and the walls, clamped at
+    rho0 while the fluid at the stopped piston is in tension, have lost their hydrostatic
+    density when it presses on them again (`physics.wall_repulsion`: bed, end wall, piston).
+Within r0 = dp of a particle of those kinds (closer than the lattice spacing, so still water
+on its lattice never feels it) the fluid gets
 
     dv_a/dt += D [(r0/r)^12 - (r0/r)^4] x_ab / r^2,    D = 5 g d  (d the still-water depth),
 
@@ -21,6 +28,20 @@ from numba import njit
 class LennardJonesRepulsion(NamedTuple):
     r0: float  # range (m)
     d: float  # strength (m^2/s^2)
+    kinds: int  # bit k set: particles of kind k repel (particles.py; never FLUID, bit 0)
+
+
+def kind_mask(*kinds: int) -> int:
+    """The `kinds` bit mask for these particle kinds."""
+    mask = 0
+    for k in kinds:
+        mask |= 1 << k
+    return mask
+
+
+@njit(cache=True, inline="always")
+def repels(rep: LennardJonesRepulsion, kind: int) -> bool:
+    return (rep.kinds >> kind) & 1 == 1
 
 
 @njit(cache=True, inline="always")
