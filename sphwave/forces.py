@@ -6,6 +6,7 @@ Gather form: each particle sums over its own neighbours and writes only its own 
 Fluid a, neighbour b (fluid or boundary):
     drho_a/dt = sum_b m_b v_ab . grad_a W_ab                         (+ density diffusion)
     dv_a/dt   = -sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab + g (+ viscosity)
+                (+ the Lennard-Jones force from the boundary kinds that have it)
 Boundary a (dynamic boundary particles, Crespo et al. 2007): only drho_a/dt, from fluid b
 (with ModifiedDBC most wall densities are then reset from their ghost nodes: solver.py).
 Each effect argument is a NamedTuple or None; None prunes its branch at compile time.

@@ -216,16 +216,18 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc: density band and plate "
-                   "hold for 30 s, quiet (0.2-0.6 % sqrt(g h)) from 2 to 18 s, but bursts of "
-                   "2.45 % at 19.3 s at the wall-surface corners and 1.37 % at 28.9 s under "
-                   "the plate's ends (README, Hard cases)", raises=AssertionError)
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc and the walls' repulsion: "
+                   "density 1000.2-1009.6 and plate hold for 30 s, 0.18-0.63 % sqrt(g h) from 2 to "
+                   "28 s, then a burst of 1.41 % at 28.65 s (without the walls' repulsion also "
+                   "2.45 % at 19.3 s at the wall-surface corners; README, Hard cases)",
+                   raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
     sqrt(g h) after settling, no particle settling through the plate."""
     scene = load_scene(CASES / "solitary_plate.toml",
                        ["wavemaker.kind=none", "time.end=30", "output.vtu=false",
-                        "physics.viscosity=laminar+artificial"])
+                        "physics.viscosity=laminar+artificial",
+                        "physics.wall_repulsion=lennard_jones"])
     sim, mass0 = run(scene, tmp_path)
     assert_invariants(sim, mass0, tmp_path, rho_band=0.02)
     with h5py.File(tmp_path / "timeseries.h5") as h5:
