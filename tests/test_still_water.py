@@ -75,7 +75,8 @@ def test_spurious_currents_stay_small(tank, request):
     (0.89 % after 0.8 s, 0.48 % after 4 s; the seed's dynamic boundary: 1.7 % at 4.9 s, in the
     bulk); with alpha = 0.01 added, 0.49 %. The first is a known shortfall, kept visible as
     a strict xfail (at 20 particles per depth laminar alone grows to 3.4 % by 5 s, alpha =
-    0.01 holds 0.16 %: README, Still water)."""
+    0.01 holds 0.16 %, and half the time step 0.57 % without growth; at 10 ppd half the
+    step does not help, 1.11 %: README, Still water)."""
     sim, _, speeds = tank
     if sim.solver.effects.artificial is None:
         request.applymarker(pytest.mark.xfail(
