@@ -63,19 +63,21 @@ def test_fourtakas_leaves_hydrostatic_water_alone():
 
 
 def _lj_solver(wall_repulsion, drop=0.0):
-    """A 0.4 m tank at dp = 0.02; `drop` moves the fluid particle nearest the bed's middle
-    that far down, towards the bed's first row (dp below it on the lattice)."""
+    """A 0.4 m tank at dp = 0.02, and the index of the bottom-row fluid particle at x = 0.21 m,
+    moved `drop` down towards the bed's first row (dp below it on the lattice)."""
     s = build_solver(scene_from_dict({"domain": {"length": 0.4}, "resolution": {"dp": 0.02},
                                       "physics": {"wall_repulsion": wall_repulsion}}))
     p = s.particles
+
+    def at(z):
+        return np.flatnonzero((p.kind == 0) & np.isclose(p.pos[:, 0], 0.21)
+                              & np.isclose(p.pos[:, 1], z))[0]
+
     if drop:
-        a = np.argmin(np.abs(p.pos[:, 0] - 0.21) + p.pos[:, 1] + 10.0 * (p.kind != 0))
-        p.pos[a, 1] -= drop
+        p.pos[at(0.01), 1] -= drop
         s.sort()
         s.rates()
-        return s, np.flatnonzero(np.isclose(s.particles.pos[:, 0], 0.21)
-                                 & np.isclose(s.particles.pos[:, 1], 0.01 - drop))[0]
-    return s, None
+    return s, at(0.01 - drop)
 
 
 def test_wall_repulsion_is_named_by_the_scene():
@@ -99,4 +101,5 @@ def test_wall_repulsion_acts_only_closer_than_dp():
     off, a = _lj_solver("none", drop=0.01)
     on, b = _lj_solver("lennard_jones", drop=0.01)
     push = on.acc[b, 1] - off.acc[a, 1]
-    assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=0.02)
+    # one pair (the bed's diagonal neighbours are 1.1 dp away): equal up to rounding
+    assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=1e-9)
