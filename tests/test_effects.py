@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from sphwave.build import build_solver, effects_from_scene
+from sphwave.particles import FIXED, MOVING, PLATE_TOP
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
@@ -83,8 +84,6 @@ def _lj_solver(wall_repulsion, drop=0.0):
 def test_wall_repulsion_is_named_by_the_scene():
     """Absent by default (no plate: no repulsion at all); named, it comes from the bed, the
     end wall and the piston only."""
-    from sphwave.particles import FIXED, MOVING, PLATE_TOP
-
     assert _lj_solver("none")[0].effects.repulsion is None
     rep = _lj_solver("lennard_jones")[0].effects.repulsion
     assert rep.kinds == (1 << FIXED) | (1 << MOVING) and not rep.kinds & (1 << PLATE_TOP)
