@@ -15,17 +15,23 @@ from sphwave.particles import FLUID
 from sphwave.probes import Interpolator
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
+from sphwave.schedules import TimeInterval
 
-# The seed's physics (laminar viscosity only) and the same with Monaghan's artificial
-# viscosity (alpha = 0.01) added, as DualSPHysics runs still water.
-PHYSICS = {"laminar": "laminar", "laminar+artificial": "laminar+artificial"}
+# The seed's physics (laminar viscosity only, dynamic boundary particles); the same with
+# Monaghan's Lennard-Jones force from the walls added (physics.wall_repulsion), and with
+# Monaghan's artificial viscosity (alpha = 0.01) added, as DualSPHysics runs still water.
+PHYSICS = {
+    "laminar": {"viscosity": "laminar"},
+    "laminar, wall repulsion": {"viscosity": "laminar", "wall_repulsion": "lennard_jones"},
+    "laminar+artificial": {"viscosity": "laminar+artificial"},
+}
 
 
 @pytest.fixture(scope="module", params=list(PHYSICS))
 def tank(request, tmp_path_factory):
     scene = scene_from_dict({"name": "still", "domain": {"length": 1.0},
                              "resolution": {"dp": 0.02}, "time": {"end": 5.0},
-                             "physics": {"viscosity": PHYSICS[request.param]},
+                             "physics": PHYSICS[request.param],
                              "output": {"interval": 1.0, "vtu": False}})
     sim = make_simulation(scene, tmp_path_factory.mktemp("still"), progress=False)
     mass0 = math.fsum(sim.solver.particles.mass[sim.solver.particles.kind == FLUID])
@@ -36,10 +42,10 @@ def tank(request, tmp_path_factory):
 
 
 class _SpeedLog:
-    def __init__(self, out):
-        from sphwave.schedules import TimeInterval
+    """The largest fluid speed every 0.01 s (the start-up peaks last about 0.05 s)."""
 
-        self.schedule = TimeInterval(0.1)
+    def __init__(self, out):
+        self.schedule = TimeInterval(0.01)
         self.out = out
 
     def __call__(self, sim):
@@ -69,17 +75,16 @@ def test_bed_pressure_is_hydrostatic(tank):
 
 def test_spurious_currents_stay_small(tank, request):
     """After the first 0.5 s of settling, the largest fluid speed stays below 1 % of
-    sqrt(g h) (the issue's bar). With laminar viscosity alone (nu = 1e-6, Re ~ 1e5) nothing
-    damps the lattice's relaxation noise. Measured at 10 particles per depth, modified dynamic
-    boundary (the default): 1.04 % of sqrt(g h) at t = 0.65 s, at a wall-surface corner
-    (0.89 % after 0.8 s, 0.48 % after 4 s; the seed's dynamic boundary: 1.7 % at 4.9 s, in the
-    bulk); with alpha = 0.01 added, 0.49 %. The first is a known shortfall, kept visible as
-    a strict xfail (at 20 particles per depth laminar alone grows to 3.4 % by 5 s, alpha =
-    0.01 holds 0.16 %, and half the time step 0.57 % without growth; at 10 ppd half the
-    step does not help, 1.11 %: README, Still water)."""
+    sqrt(g h) (the issue's bar). Measured at 10 particles per depth, the default time step
+    (cfl 0.15), 2026-12-15: the seed's physics 1.03 % at t = 0.64 s, one surface particle at
+    the wall (the start-up transient; 0.42 % in the last 0.5 s), kept visible as a strict
+    xfail; with the walls' repulsion 0.73 % (0.72 s, the same corner); with alpha = 0.01
+    added 0.52 %. At cfl 0.2 the seed's physics grew to 1.64 % by 4.6 s in mid-depth, at
+    20 ppd to 3.4 % (README, Still water)."""
     sim, _, speeds = tank
-    if sim.solver.effects.artificial is None:
+    if request.node.callspec.params["tank"] == "laminar":
         request.applymarker(pytest.mark.xfail(
-            strict=True, reason="laminar-only still water: 1.04 % sqrt(gh) at 0.65 s (README)"))
+            strict=True, reason="the seed's physics: 1.03 % sqrt(gh) at 0.64 s, a wall-surface "
+                                "corner (README, Still water)"))
     late = speeds[speeds[:, 0] >= 0.5, 1]
     assert late.max() < 0.01 * math.sqrt(9.81 * 0.2)
