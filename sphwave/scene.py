@@ -204,9 +204,7 @@ class Time:
     """Run length, CFL number and the time-step watchdog floor [s]."""
 
     end: float = _float(14.0, "> 0")
-    # 0.15: dt = 0.3 dp / c0 at h = 2 dp. At 0.2 (0.4 dp / c0) a density mode grows in still
-    # water at 10 and 20 particles per depth; at 0.15 it does not (README, Still water).
-    cfl: float = _float(0.15, "> 0", "<= 1")
+    cfl: float = _float(0.2, "> 0", "<= 1")
     dt_min: float = _float(1e-8, "> 0")
 
 
