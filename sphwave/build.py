@@ -85,4 +85,4 @@ def build_solver(scene: Scene) -> Solver:
     elif wm is not None and wm.kind == "impulsive":
         piston = ImpulsivePiston(wm.speed, wm.duration, d.depth)
     return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, fl.gravity,
-                  effects, scene.time.cfl, piston)
+                  effects, scene.time.cfl, piston, scene.time.density_update)

@@ -1,14 +1,24 @@
 """Symplectic (position-Verlet) time stepping, seed Eqs. (11)-(12), and the time-step rule.
 
-With rates f^n = (a, drho/dt, XSPH correction) evaluated at step n:
+With rates f^n = (a, drho/dt = D, XSPH correction) evaluated at step n:
     predictor:  r^{n+1/2} = r^n + dt/2 (v^n + xsph^n),  v^{n+1/2} = v^n + dt/2 a^n,
-                rho^{n+1/2} = rho^n + dt/2 drho^n
+                rho^{n+1/2} = rho^n + dt/2 D^n
     corrector (rates at n+1/2):
-                v^{n+1} = v^n + dt a^{n+1/2},  r^{n+1} = r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2}),
-                rho^{n+1} = rho^n + dt drho^{n+1/2}
-Second order in dt for positions, velocities and densities. Boundary particles take only the
-density updates, clamped at rho0 from below so that walls never attract the fluid (not the
-thin plate's particles, whose ghosts must carry the extrapolated pressure: see geometry.py).
+                v^{n+1} = v^n + dt a^{n+1/2},  r^{n+1} = r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2})
+    density, `"verlet"` (the default): advanced like a position, with the rates at n+1,
+                rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}                        (`close_density`)
+    density, `"midpoint"` (the seed's Eq. 12, DualSPHysics' symplectic):
+                rho^{n+1} = rho^n + dt D^{n+1/2}
+Why not the seed's: D^{n+1/2} uses the predicted v^{n+1/2}, so density and velocity form an
+explicit-midpoint pair. On a sound wave of frequency w (rho' = -k v, v' = k rho) that grows
+by 1 + (w dt)^4 / 8 per step, at w^4 dt^3 / 8 per second: slowly, but nothing damps it when
+the only viscosity is molecular. In the 1 m still tank with laminar viscosity alone it grew
+to 1.64 % of sqrt(g h) by 4.6 s at 10 ppd and to 3.4 % by 5 s at 20 ppd (twice the rate, as
+w ~ c0/dp predicts); the Verlet update, which alternates density and velocity like position
+and velocity, does not grow (tests/test_numerics.py; README, Still water). Both are second
+order; both cost two force evaluations per step. Boundary particles take only the density
+updates, clamped at rho0 from below so that walls never attract the fluid (not the thin
+plate's particles, whose ghosts must carry the extrapolated pressure: see geometry.py).
 
 Time step (Monaghan & Kos 1999): dt = cfl * min(min_a sqrt(h/|a_a|), min_a h/(c0 + s_a)),
 s_a = max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|.
@@ -39,16 +49,28 @@ def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
 
 
 @njit(cache=True, parallel=True)
-def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
-    """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2."""
+def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n, midpoint):
+    """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2; the
+    density too when `midpoint` (the seed's), else it stays at n + 1/2 for `close_density`."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        rho[i] = rho_n[i] + dt * drho[i]
+        if midpoint:
+            rho[i] = rho_n[i] + dt * drho[i]
         if kind[i] == FLUID:
             for d in range(2):
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
-        elif kind[i] < PLATE_TOP and rho[i] < rho0:
+        elif midpoint and kind[i] < PLATE_TOP and rho[i] < rho0:
+            rho[i] = rho0
+
+
+@njit(cache=True, parallel=True)
+def close_density(rho, kind, drho, dt, rho0):
+    """The Verlet density update's second half, rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}."""
+    half = 0.5 * dt
+    for i in prange(rho.shape[0]):
+        rho[i] += half * drho[i]
+        if kind[i] != FLUID and kind[i] < PLATE_TOP and rho[i] < rho0:
             rho[i] = rho0
 
 

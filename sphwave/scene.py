@@ -201,11 +201,14 @@ class Physics:
 
 @dataclass(frozen=True)
 class Time:
-    """Run length, CFL number and the time-step watchdog floor [s]."""
+    """Run length, CFL number, the time-step watchdog floor [s] and the density update."""
 
     end: float = _float(14.0, "> 0")
     cfl: float = _float(0.2, "> 0", "<= 1")
     dt_min: float = _float(1e-8, "> 0")
+    # "verlet": density stepped like a position; "midpoint": the seed's Eq. 12, which lets
+    # sound waves grow in still water (integrate.py; README, Still water)
+    density_update: str = _choice("verlet", "verlet", "midpoint")
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ import numpy as np
 
 from sphwave.forces import compute_rates
 from sphwave.geometry import Flume
-from sphwave.integrate import corrector, predictor, stable_dt
+from sphwave.integrate import close_density, corrector, predictor, stable_dt
 from sphwave.kernels import Kernel
 from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid
 from sphwave.particles import FIXED, MOVING, Particles
@@ -49,6 +49,7 @@ class Solver:
     effects: Effects
     cfl: float
     piston: GoringPiston | ImpulsivePiston | None = None
+    density_update: str = "verlet"  # or "midpoint", the seed's Eq. 12 (integrate.py)
     t: float = 0.0
     steps: int = 0
     dt: float = 0.0
@@ -133,7 +134,9 @@ class Solver:
     # -- the step -------------------------------------------------------------------------
     def step(self, dt: float | None = None) -> float:
         """One step of dt (default: the stable dt); returns it. Rates at t are up to date on
-        entry (computed at the end of the previous step or in __post_init__)."""
+        entry (computed at the end of the previous step or in __post_init__; with the Verlet
+        density update the accelerations there use the pressure at n + 1/2, and serve only
+        to predict v^{n+1/2} and the time step)."""
         filter_due = self._due(self.effects.density_filter)
         walls_due = self._due(self.effects.walls)
         if filter_due:
@@ -145,16 +148,20 @@ class Solver:
         if dt is None:
             dt = self.stable_dt()
         p = self.particles
+        midpoint = self.density_update == "midpoint"
         predictor(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
                   self.eos.rho0, self._vel_n, self._rho_n)
         self.move_boundaries(self.t + 0.5 * dt)
         self.rates()
         corrector(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
-                  self.eos.rho0, self._vel_n, self._rho_n)
+                  self.eos.rho0, self._vel_n, self._rho_n, midpoint)
         self.t += dt
         self.steps += 1
         self.dt = dt
         self.move_boundaries(self.t)
         self.sort()
         self.rates()
+        if not midpoint:
+            close_density(p.rho, p.kind, self.drho, dt, self.eos.rho0)
+            tait_pressure(self.eos, p.rho, self.press)  # outputs see the pressure at n + 1
         return dt
