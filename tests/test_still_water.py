@@ -17,16 +17,21 @@ from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 from sphwave.schedules import TimeInterval
 
-# The seed's physics (laminar viscosity only) and the same with Monaghan's artificial
-# viscosity (alpha = 0.01) added, as DualSPHysics runs still water.
-PHYSICS = {"laminar": "laminar", "laminar+artificial": "laminar+artificial"}
+# The seed's physics (laminar viscosity only), the same with Monaghan's Lennard-Jones force
+# from the walls (physics.wall_repulsion), and with Monaghan's artificial viscosity
+# (alpha = 0.01) added, as DualSPHysics runs still water.
+PHYSICS = {
+    "laminar": {"viscosity": "laminar"},
+    "laminar, wall repulsion": {"viscosity": "laminar", "wall_repulsion": "lennard_jones"},
+    "laminar+artificial": {"viscosity": "laminar+artificial"},
+}
 
 
 @pytest.fixture(scope="module", params=list(PHYSICS))
 def tank(request, tmp_path_factory):
     scene = scene_from_dict({"name": "still", "domain": {"length": 1.0},
                              "resolution": {"dp": 0.02}, "time": {"end": 5.0},
-                             "physics": {"viscosity": PHYSICS[request.param]},
+                             "physics": PHYSICS[request.param],
                              "output": {"interval": 1.0, "vtu": False}})
     sim = make_simulation(scene, tmp_path_factory.mktemp("still"), progress=False)
     mass0 = math.fsum(sim.solver.particles.mass[sim.solver.particles.kind == FLUID])
@@ -70,16 +75,16 @@ def test_bed_pressure_is_hydrostatic(tank):
 
 def test_spurious_currents_stay_small(tank, request):
     """After the first 0.5 s of settling, the largest fluid speed stays below 1 % of
-    sqrt(g h) (the issue's bar). Measured at 10 particles per depth, 2026-12-15: with the
-    seed's physics a density mode grows, whole rows in mid-depth moving up and down together,
-    to 1.64 % by 4.6 s (e-folding about 3.7 s); kept visible as a strict xfail. With
-    alpha = 0.01 added, 0.58 %. A shorter step (cfl 0.15) stops the growth but leaves 1.03 %
-    at a wall-surface corner at 0.64 s, and with the same filter period in steps it makes the
-    thin layer over a plate at C unstable (README, Still water)."""
+    sqrt(g h) (the issue's bar). Measured at 10 particles per depth with the Verlet density
+    update (the default), 2026-12-15: the seed's physics 1.007 % at t = 0.65 s, one surface
+    particle at a wall (the start-up transient; 0.56-0.68 % after 2.5 s, no growth), kept
+    visible as a strict xfail; with the walls' repulsion 0.78 %; with alpha = 0.01 0.52 %.
+    The seed's own density update (time.density_update = "midpoint") grows a sound mode to
+    1.64 % by 4.6 s (README, Still water)."""
     sim, _, speeds = tank
-    if sim.solver.effects.artificial is None:
+    if request.node.callspec.params["tank"] == "laminar":
         request.applymarker(pytest.mark.xfail(
-            strict=True, reason="the seed's physics: a mode grows to 1.64 % sqrt(gh) by 4.6 s "
-                                "(README, Still water)"))
+            strict=True, reason="the seed's physics: 1.007 % sqrt(gh) at 0.65 s, the start-up "
+                                "transient at a wall-surface corner (README, Still water)"))
     late = speeds[speeds[:, 0] >= 0.5, 1]
     assert late.max() < 0.01 * math.sqrt(9.81 * 0.2)
