@@ -216,10 +216,11 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-14 with mdbc and the walls' repulsion: "
-                   "density 1000.2-1009.6 and plate hold for 30 s, 0.18-0.63 % sqrt(g h) from 2 to "
-                   "28 s, then a burst of 1.41 % at 28.65 s (without the walls' repulsion also "
-                   "2.45 % at 19.3 s at the wall-surface corners; README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-15 with the Verlet density update "
+                   "(mdbc, the walls' repulsion): density 1000.3-1009.6 and plate hold for 30 s, "
+                   "0.16-0.58 % sqrt(g h) from 2 to 26 s, then bursts of 1.57 % at 27.49 s and "
+                   "1.23 % at 28.31 s (the seed's update: 1.41 % at 28.65 s, under the plate's "
+                   "ends; README, Hard cases)",
                    raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
