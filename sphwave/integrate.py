@@ -32,20 +32,27 @@ from numba import njit, prange
 from sphwave.particles import FLUID, PLATE_TOP
 
 
+@njit(cache=True, inline="always")
+def _advanced(rho_from, rate, step, kind, rho0):
+    """rho_from + step * rate, clamped at rho0 from below for walls and piston (see above)."""
+    rho = rho_from + step * rate
+    if kind != FLUID and kind < PLATE_TOP and rho < rho0:
+        return rho0
+    return rho
+
+
 @njit(cache=True, parallel=True)
 def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
     """Keep v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
         rho_n[i] = rho[i]
-        rho[i] += half * drho[i]
+        rho[i] = _advanced(rho[i], drho[i], half, kind[i], rho0)
         if kind[i] == FLUID:
             for d in range(2):
                 vel_n[i, d] = vel[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
                 vel[i, d] += half * acc[i, d]
-        elif kind[i] < PLATE_TOP and rho[i] < rho0:
-            rho[i] = rho0
 
 
 @njit(cache=True, parallel=True)
@@ -55,13 +62,11 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n, midp
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
         if midpoint:
-            rho[i] = rho_n[i] + dt * drho[i]
+            rho[i] = _advanced(rho_n[i], drho[i], dt, kind[i], rho0)
         if kind[i] == FLUID:
             for d in range(2):
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
-        elif midpoint and kind[i] < PLATE_TOP and rho[i] < rho0:
-            rho[i] = rho0
 
 
 @njit(cache=True, parallel=True)
@@ -69,9 +74,7 @@ def close_density(rho, kind, drho, dt, rho0):
     """The Verlet density update's second half, rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        rho[i] += half * drho[i]
-        if kind[i] != FLUID and kind[i] < PLATE_TOP and rho[i] < rho0:
-            rho[i] = rho0
+        rho[i] = _advanced(rho[i], drho[i], half, kind[i], rho0)
 
 
 @njit(cache=True, parallel=True)

@@ -78,7 +78,7 @@ def test_spurious_currents_stay_small(tank, request):
     sqrt(g h) (the issue's bar). Measured at 10 particles per depth with the Verlet density
     update (the default), 2026-12-15: the seed's physics 1.007 % at t = 0.65 s, one surface
     particle at a wall (the start-up transient; 0.56-0.68 % after 2.5 s, no growth), kept
-    visible as a strict xfail; with the walls' repulsion 0.78 %; with alpha = 0.01 0.52 %.
+    visible as a strict xfail; with the walls' repulsion 0.77 %; with alpha = 0.01 0.52 %.
     The seed's own density update (time.density_update = "midpoint") grows a sound mode to
     1.64 % by 4.6 s (README, Still water)."""
     sim, _, speeds = tank
