@@ -70,9 +70,10 @@ class Diagnostics:
 class Progress:
     """One status line: simulated time, steps, particle-steps/s and the ETA."""
 
-    def __init__(self, schedule, stream=None) -> None:
+    def __init__(self, schedule, stream=None, label: str = "") -> None:
         self.schedule = schedule
         self.stream = stream or sys.stderr
+        self.label = f"{label} " if label else ""
         self.start = time.perf_counter()
         self.start_steps = 0
 
@@ -86,7 +87,7 @@ class Progress:
         frac = s.t / sim.stop_time
         eta = wall * (1.0 - frac) / frac if frac > 0 else math.inf
         bar = "#" * int(30 * frac)
-        line = (f"[{bar:<30}] t = {s.t:8.4f}/{sim.stop_time:g} s  step {s.steps:7d}  "
+        line = (f"{self.label}[{bar:<30}] t = {s.t:8.4f}/{sim.stop_time:g} s  step {s.steps:7d}  "
                 f"dt {s.dt:.2e} s  {rate / 1e6:5.2f} M particle-steps/s  ETA {_hms(eta)}")
         tty = getattr(self.stream, "isatty", lambda: False)()
         self.stream.write(("\r" + line) if tty else (line + "\n"))

@@ -1,4 +1,5 @@
-"""Run a scene: build the solver, attach the standard writers and callbacks, write outputs.
+"""Run a scene: build the solver, settle it if the scene asks, attach the standard writers
+and callbacks, write outputs.
 
 outputs/<name>/: scene.resolved.toml, particles_NNNNNN.vtu + particles.pvd, timeseries.h5.
 """
@@ -20,6 +21,7 @@ from sphwave.callbacks import (
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.scene import Scene, write_resolved
 from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
+from sphwave.settling import settle
 from sphwave.simulation import Simulation
 from sphwave.writers import TimeSeriesWriter, VTUSeries
 
@@ -31,6 +33,12 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     outdir.mkdir(parents=True, exist_ok=True)
     write_resolved(scene, outdir / "scene.resolved.toml")
     solver = build_solver(scene)
+    if scene.time.settle > 0.0:
+        watch = {"watchdog": Watchdog(IterationInterval(10), scene.time.dt_min, outdir)}
+        if progress:
+            watch["progress"] = Progress(WallTimeInterval(1.0), label="settling")
+        tau = 4.0 * scene.domain.depth / solver.eos.c0  # the column's lowest sound mode
+        settle(solver, scene.time.settle, tau, watch)
     sim = Simulation(solver, scene.time.end, max_steps)
     series = TimeSeriesFile(outdir / "timeseries.h5")
     series.attrs.update({"scene": scene.name, "dp": scene.resolution.dp,

@@ -201,7 +201,8 @@ class Physics:
 
 @dataclass(frozen=True)
 class Time:
-    """Run length, CFL number, the time-step watchdog floor [s] and the density update."""
+    """Run length, CFL number, the time-step watchdog floor [s], the density update and the
+    damped settling before t = 0 [s] (settling.py; 0: none)."""
 
     end: float = _float(14.0, "> 0")
     cfl: float = _float(0.2, "> 0", "<= 1")
@@ -209,6 +210,7 @@ class Time:
     # "verlet": density stepped like a position; "midpoint": the seed's Eq. 12, which lets
     # sound waves grow in still water (integrate.py; README, Still water)
     density_update: str = _choice("verlet", "verlet", "midpoint")
+    settle: float = _float(0.0, ">= 0")
 
 
 @dataclass(frozen=True)
@@ -320,6 +322,9 @@ def _cross_check(s: Scene) -> None:
     if s.column is not None and s.column.width > d.length:
         raise _invalid("column.width", s.column.width,
                        f"must be <= domain.length ({d.length:g})")
+    if s.column is not None and s.time.settle > 0.0:
+        raise _invalid("time.settle", s.time.settle,
+                       "must be 0 with a [column]: the column would collapse while settling")
     if d.depth >= d.height:
         raise _invalid(
             "domain.depth", d.depth, f"must be < domain.height ({d.height:g})"

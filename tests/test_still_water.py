@@ -1,4 +1,5 @@
-"""Still water in a closed tank (no paddle motion) for 5 s with the seed's physics.
+"""Still water in a closed tank (no paddle motion) for 5 s with the seed's physics, after 1 s
+of damped settling before t = 0 (time.settle, sphwave/settling.py).
 
 Checked: no particle leaves the tank, mass is exactly conserved (particles are never created
 or removed), the pressure at the bed matches rho g h, and the spurious currents. The bed
@@ -19,7 +20,9 @@ from sphwave.schedules import TimeInterval
 
 # The seed's physics (laminar viscosity only), the same with Monaghan's Lennard-Jones force
 # from the walls (physics.wall_repulsion), and with Monaghan's artificial viscosity
-# (alpha = 0.01) added, as DualSPHysics runs still water.
+# (alpha = 0.01) added, as DualSPHysics runs still water. Each settles for 1 s first: from
+# the bare lattice the surface particle at each wall drops one spacing at 2.3 % sqrt(g h) in
+# the first 0.25 s (README, Still water).
 PHYSICS = {
     "laminar": {"viscosity": "laminar"},
     "laminar, wall repulsion": {"viscosity": "laminar", "wall_repulsion": "lennard_jones"},
@@ -30,7 +33,7 @@ PHYSICS = {
 @pytest.fixture(scope="module", params=list(PHYSICS))
 def tank(request, tmp_path_factory):
     scene = scene_from_dict({"name": "still", "domain": {"length": 1.0},
-                             "resolution": {"dp": 0.02}, "time": {"end": 5.0},
+                             "resolution": {"dp": 0.02}, "time": {"end": 5.0, "settle": 1.0},
                              "physics": PHYSICS[request.param],
                              "output": {"interval": 1.0, "vtu": False}})
     sim = make_simulation(scene, tmp_path_factory.mktemp("still"), progress=False)
@@ -73,18 +76,14 @@ def test_bed_pressure_is_hydrostatic(tank):
         assert interp.field(s.press, x, 0.0) == pytest.approx(1000.0 * 9.81 * 0.2, rel=0.02)
 
 
-def test_spurious_currents_stay_small(tank, request):
-    """After the first 0.5 s of settling, the largest fluid speed stays below 1 % of
-    sqrt(g h) (the issue's bar). Measured at 10 particles per depth with the Verlet density
-    update (the default), 2026-12-15: the seed's physics 1.007 % at t = 0.65 s, one surface
-    particle at a wall (the start-up transient; 0.56-0.68 % after 2.5 s, no growth), kept
-    visible as a strict xfail; with the walls' repulsion 0.77 %; with alpha = 0.01 0.52 %.
-    The seed's own density update (time.density_update = "midpoint") grows a sound mode to
-    1.64 % by 4.6 s (README, Still water)."""
-    sim, _, speeds = tank
-    if request.node.callspec.params["tank"] == "laminar":
-        request.applymarker(pytest.mark.xfail(
-            strict=True, reason="the seed's physics: 1.007 % sqrt(gh) at 0.65 s, the start-up "
-                                "transient at a wall-surface corner (README, Still water)"))
-    late = speeds[speeds[:, 0] >= 0.5, 1]
-    assert late.max() < 0.01 * math.sqrt(9.81 * 0.2)
+def test_spurious_currents_stay_small(tank):
+    """From t = 0 to 5 s the largest fluid speed stays below 1 % of sqrt(g h) (the issue's
+    bar). Measured at 10 particles per depth with the Verlet density update (the default)
+    after 1 s of settling, 2026-12-15: the seed's physics 0.64 %, with the walls' repulsion
+    0.68 %, with alpha = 0.01 0.43 % (20 particles per depth, the seed's physics: 0.35 %).
+    Unsettled, the seed's physics peaks at 2.3 % at 0.15 s and 1.007 % at 0.65 s; the seed's
+    own density update (time.density_update = "midpoint") grows a sound mode to 1.64 % by
+    4.6 s (README, Still water)."""
+    _, _, speeds = tank
+    assert speeds[0, 0] == 0.0  # the log starts at t = 0: settling is not counted in it
+    assert speeds[:, 1].max() < 0.01 * math.sqrt(9.81 * 0.2)
