@@ -216,21 +216,22 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-15 with the Verlet density update "
-                   "(mdbc, the walls' repulsion): density 1000.3-1009.6 and plate hold for 30 s, "
-                   "0.16-0.58 % sqrt(g h) from 2 to 26 s, then bursts of 1.57 % at 27.49 s and "
-                   "1.23 % at 28.31 s (the seed's update: 1.41 % at 28.65 s, under the plate's "
-                   "ends; README, Hard cases)",
+@pytest.mark.xfail(strict=True, reason="measured 2026-12-15 (Verlet density update, 1 s of "
+                   "settling, Lennard-Jones range 0.9 dp): density 1000.8-1009.3 and plate hold "
+                   "for 30 s, 0.17-0.76 % sqrt(g h) to 29.9 s, then the particle under the "
+                   "plate's end at x = 11.99 m rises to 1.12 % at 30.0 s (sampled every 0.05 s; "
+                   "README, Hard cases)",
                    raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
-    """30 s of still water with the plate at B: no drift, no spurious currents above 1 % of
-    sqrt(g h) after settling, no particle settling through the plate."""
+    """30 s of still water with the plate at B, after 1 s of settling before t = 0: no
+    drift, no spurious currents above 1 % of sqrt(g h) from t = 0, no particle settling
+    through the plate."""
     scene = load_scene(CASES / "solitary_plate.toml",
-                       ["wavemaker.kind=none", "time.end=30", "output.vtu=false",
+                       ["wavemaker.kind=none", "time.end=30", "time.settle=1", "output.vtu=false",
                         "physics.viscosity=laminar+artificial",
                         "physics.wall_repulsion=lennard_jones"])
     sim, mass0 = run(scene, tmp_path)
     assert_invariants(sim, mass0, tmp_path, rho_band=0.02)
     with h5py.File(tmp_path / "timeseries.h5") as h5:
         t, vmax = h5["diagnostics/time"][:], h5["diagnostics/max_speed"][:]
-    assert vmax[t > 1.0].max() < 0.01 * np.sqrt(G * 0.2)
+    assert t[0] == 0.0 and vmax.max() < 0.01 * np.sqrt(G * 0.2)
