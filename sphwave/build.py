@@ -11,7 +11,7 @@ from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
-from sphwave.physics.repulsion import RANGE, LennardJonesRepulsion, kind_mask
+from sphwave.physics.repulsion import LennardJonesRepulsion, kind_mask
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
 from sphwave.scene import Physics, Scene
@@ -77,8 +77,7 @@ def build_solver(scene: Scene) -> Solver:
     kinds = repelling_kinds(scene.physics, flume.plate is not None)
     if kinds:
         strength = 5.0 * fl.gravity * d.depth
-        effects = effects._replace(repulsion=LennardJonesRepulsion(RANGE * res.dp, strength,
-                                                                    kinds))
+        effects = effects._replace(repulsion=LennardJonesRepulsion(res.dp, strength, kinds))
     piston = None
     wm = scene.wavemaker
     if wm is not None and wm.kind == "goring_piston":

@@ -7,7 +7,6 @@ from sphwave.build import build_solver, effects_from_scene
 from sphwave.particles import FIXED, MOVING, PLATE_TOP
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.filters import MLSFilter, ShepardFilter
-from sphwave.physics.repulsion import RANGE
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.scene import scene_from_dict
 
@@ -90,20 +89,16 @@ def test_wall_repulsion_is_named_by_the_scene():
     assert rep.kinds == (1 << FIXED) | (1 << MOVING) and not rep.kinds & (1 << PLATE_TOP)
 
 
-def test_wall_repulsion_acts_only_closer_than_its_range():
-    """On the starting lattice every fluid particle is at least dp from a wall particle, and
-    a particle moved 5 % of a spacing towards the bed (the vibration of still water about
-    the lattice, 0.98 dp at the plate: physics/repulsion.py) is still beyond r0 = 0.9 dp, so
-    the rates are bit for bit those without it. A particle moved to half a spacing above the
+def test_wall_repulsion_acts_only_closer_than_dp():
+    """On the starting lattice every fluid particle is at least dp from a wall particle, so
+    the rates are bit for bit those without it; a particle moved to half a spacing above the
     bed's first row is pushed up by Monaghan's force, D [(r0/r)^12 - (r0/r)^4] / r =
-    9.81 (1.8^12 - 1.8^4) / 0.01 = 1.1e6 m/s^2 from the particle under it alone."""
-    for drop in (0.0, 0.001):
-        off, a = _lj_solver("none", drop=drop)
-        on, b = _lj_solver("lennard_jones", drop=drop)
-        np.testing.assert_array_equal(off.acc, on.acc)
+    9.81 (4096 - 16) / 0.01 = 4.0e6 m/s^2 from the particle under it alone."""
+    off, _ = _lj_solver("none")
+    on, _ = _lj_solver("lennard_jones")
+    np.testing.assert_array_equal(off.acc, on.acc)
     off, a = _lj_solver("none", drop=0.01)
     on, b = _lj_solver("lennard_jones", drop=0.01)
     push = on.acc[b, 1] - off.acc[a, 1]
     # one pair (the bed's diagonal neighbours are 1.1 dp away): equal up to rounding
-    q = RANGE / 0.5
-    assert push == pytest.approx(9.81 * (q**12 - q**4) / 0.01, rel=1e-9)
+    assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=1e-9)

@@ -217,10 +217,10 @@ def test_plate_at_free_surface_full(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured 2026-12-15 (Verlet density update, 1 s of "
-                   "settling, Lennard-Jones range 0.9 dp): density 1000.8-1009.3 and plate hold "
-                   "for 30 s, 0.17-0.76 % sqrt(g h) to 29.9 s, then the particle under the "
-                   "plate's end at x = 11.99 m rises to 1.12 % at 30.0 s (sampled every 0.05 s; "
-                   "README, Hard cases)",
+                   "settling): density 1000.8-1009.4 and plate hold for 30 s, 0.15-0.89 % "
+                   "sqrt(g h) to 26 s, then the particle under each end of the plate (x = 8.009 "
+                   "and 11.990 m, z = 0.070 m) bursts to 1.34 % at 26.35 s and 1.50 % at 27.40 s "
+                   "(sampled every 0.05 s; README, Hard cases)",
                    raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B, after 1 s of settling before t = 0: no

@@ -10,17 +10,12 @@ Two places where that is too weak or too slow (measured, README):
     pushes the first fluid rows to within 0.4 dp of the piston, and the walls, clamped at
     rho0 while the fluid at the stopped piston is in tension, have lost their hydrostatic
     density when it presses on them again (`physics.wall_repulsion`: bed, end wall, piston).
-Within r0 = 0.9 dp of a particle of those kinds the fluid gets
+Within r0 = dp of a particle of those kinds (closer than the lattice spacing, so still water
+on its lattice never feels it) the fluid gets
 
     dv_a/dt += D [(r0/r)^12 - (r0/r)^4] x_ab / r^2,    D = 5 g d  (d the still-water depth),
 
-Monaghan's choice of D (the square of the largest speed in the flow). Monaghan takes r0 as
-the particle spacing. We take r0 a tenth shorter (`RANGE`): at r0 = dp the fluid row under a
-plate sits right where the force switches on, and as it vibrates about dp the force's
-stiffness switches on and off; in 30 s of still water with the plate at B (10 ppd) the
-particle under each end of the plate rattled up to 1.5 % of sqrt(g h), and not at all
-without the force. The fluid comes no closer to the plate than 0.98 dp in still water (3 m
-tank, 10 s, measured), so at 0.9 dp still water does not feel the force (README, Hard cases).
+Monaghan's choice of D (the square of the largest speed in the flow).
 """
 
 from __future__ import annotations
@@ -28,8 +23,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from numba import njit
-
-RANGE = 0.9  # r0 / dp
 
 
 class LennardJonesRepulsion(NamedTuple):
