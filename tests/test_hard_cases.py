@@ -202,15 +202,17 @@ def test_impulsive_piston_short(tmp_path):
 def test_impulsive_piston_full(tmp_path):
     """20 ppd to 6 s, with the walls' Lennard-Jones force the scene names (without it the
     watchdog stopped it at 2.63 s, a fluid particle in the piston's first column). Measured
-    2026-12-14: W = 27.6 J/m, gain 23.2 J/m, drift 0.7 J/m: 5.1 J/m (18.6 %) dissipated."""
+    2026-12-15 (Verlet density update, 230 s for both runs): W = 27.6 J/m, gain 23.1 J/m,
+    drift 0.2 J/m: 4.7 J/m (17.0 %) dissipated, density 987-1028 kg/m^3."""
     check_piston_case(impulsive_scene(), tmp_path)
 
 
 @pytest.mark.slow
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
-    the plate's edges, 10 particles per depth, to 13 s. Measured: W = 36.6 J/m, the tank's
-    gain 46.1 J/m of which 11.3 J/m the still tank's drift: 1.8 J/m (4.9 % of W) dissipated."""
+    the plate's edges, 10 particles per depth, to 13 s. Measured 2026-12-15 (Verlet density
+    update, 637 s for both runs): W = 36.6 J/m, the tank's gain 46.0 J/m of which 11.0 J/m
+    the still tank's drift: 1.6 J/m (4.5 % of W) dissipated, density 995-1012 kg/m^3."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
     check_piston_case(scene, tmp_path)
 
