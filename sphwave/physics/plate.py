@@ -41,11 +41,12 @@ def visible(plate: ThinPlate, xa: float, za: float, xb: float, zb: float, kind_b
     """Whether point/particle a (fluid or a probe point) sees particle b of kind kind_b."""
     over_a = xa >= plate.x0 and xa <= plate.x1
     if kind_b == PLATE_TOP or kind_b == PLATE_BOTTOM:
+        own = zb >= plate.z_lo and zb <= plate.z_hi
+        if not over_a:  # beside an end: the plate's own rows, one copy whatever za
+            return own and kind_b == PLATE_BOTTOM
         if (za > plate.zm) != (kind_b == PLATE_TOP):
             return False  # each side sees only its own set
-        if zb >= plate.z_lo and zb <= plate.z_hi:
-            return True  # the plate itself
-        return over_a  # the ghosts stand in for the fluid hidden below (or above)
+        return True  # the plate itself, and the ghosts for the fluid hidden below (above)
     if kind_b != FLUID:
         return True
     if (za - plate.zm) * (zb - plate.zm) >= 0.0:
