@@ -218,16 +218,13 @@ def test_plate_at_free_surface_full(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 2026-12-15 (Verlet density update, 1 s of "
-                   "settling): density 1000.8-1009.4 and plate hold for 30 s, 0.15-0.89 % "
-                   "sqrt(g h) to 26 s, then the particle under each end of the plate (x = 8.009 "
-                   "and 11.990 m, z = 0.070 m) bursts to 1.34 % at 26.35 s and 1.50 % at 27.40 s "
-                   "(sampled every 0.05 s; README, Hard cases)",
-                   raises=AssertionError)
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B, after 1 s of settling before t = 0: no
     drift, no spurious currents above 1 % of sqrt(g h) from t = 0, no particle settling
-    through the plate."""
+    through the plate. Measured 2026-12-15 (Verlet density update, one copy of the plate's
+    own rows beside its ends; 805 s): largest speed 0.91 % at 0.43 s, 0.14-0.90 % after,
+    the highest by the end walls at 15-18 s; density 1000.6-1009.4 kg/m^3 (band 2 %). Until
+    the end rule changed the particles under the plate's ends burst to 1.50 % at 27.40 s."""
     scene = load_scene(CASES / "solitary_plate.toml",
                        ["wavemaker.kind=none", "time.end=30", "time.settle=1", "output.vtu=false",
                         "physics.viscosity=laminar+artificial",

@@ -8,8 +8,13 @@ deep, whatever the plate's thickness. The rules:
   - a fluid pair on opposite sides of zm does not interact when both lie over/under the
     plate (x0 <= x <= x1): the plate hides them from each other;
   - each side sees only its own set; the ghosts only from over/under the plate, where they
-    take the place of exactly the fluid that is hidden; beside an end, only the plate's own
-    rows (the end face).
+    take the place of exactly the fluid that is hidden;
+  - beside an end, only the plate's own rows (the end face), of one set (PLATE_BOTTOM)
+    whatever the fluid's height. Choosing the set by the fluid's side of zm, as before
+    2026-12-15, put the fluid row level with a one-row plate (10 ppd) exactly on the switch
+    between the two copies: as it vibrated by a fraction of a millimetre the end face's
+    density jumped, and in 30 s of still water the particles at the plate's ends burst to
+    1.43 % of sqrt(g h) (3 m tank, plate at B; 0.92 % at an end wall with one copy).
 Fluid beside an end sees all fluid, so within one kernel support of an end the fluid over
 the plate still sees the fluid beside the end below it (the flow turns round the end there).
 An earlier rule, a line-of-sight test on the segment between the two points, left holes
