@@ -211,8 +211,9 @@ def test_impulsive_piston_full(tmp_path):
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
     the plate's edges, 10 particles per depth, to 13 s. Measured 2026-12-15 (Verlet density
-    update, 637 s for both runs): W = 36.6 J/m, the tank's gain 46.0 J/m of which 11.0 J/m
-    the still tank's drift: 1.6 J/m (4.5 % of W) dissipated, density 995-1012 kg/m^3."""
+    update, one copy of the plate's rows beside its ends; 655 s for both runs): W = 36.6 J/m,
+    the tank's gain 46.0 J/m of which 11.1 J/m the still tank's drift: 1.6 J/m (4.5 % of W)
+    dissipated, density 992-1012 kg/m^3."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
     check_piston_case(scene, tmp_path)
 

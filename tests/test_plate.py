@@ -118,7 +118,8 @@ def no_plate_noise(tmp_path_factory):
 @pytest.mark.parametrize("position", ["B", "C", "D"])
 def test_still_water_with_plate_is_as_quiet_as_without(tmp_path, position, no_plate_noise):
     """The plate adds no currents of its own. The tank without a plate has particle-scale
-    noise of 1.0 % of sqrt(g h) in this window (the lattice relaxing); measured with the
-    plate: 1.0 (B), 1.0 (C), 1.5 (D) times that. The earlier end treatment gave 4.6 (D),
-    6.5 (C) and 21 (B) times it, so a bound of 2 times separates the two."""
+    noise of 0.90 % of sqrt(g h) in this window (the lattice relaxing); measured with the
+    plate (2026-12-15, one copy of the plate's rows beside its ends): 1.02 (B), 1.05 (C),
+    1.80 (D) times that. The earlier end treatment gave 4.6 (D), 6.5 (C) and 21 (B) times
+    it, so a bound of 2 times separates the two."""
     assert still_max_speed(position, tmp_path) < 2.0 * no_plate_noise
