@@ -6,7 +6,9 @@ import h5py
 import numpy as np
 import pytest
 
-from sphwave.particles import FLUID
+from sphwave.build import build_geometry
+from sphwave.particles import FLUID, PLATE_BOTTOM, PLATE_TOP
+from sphwave.physics.plate import visible
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 
@@ -123,3 +125,25 @@ def test_still_water_with_plate_is_as_quiet_as_without(tmp_path, position, no_pl
     1.80 (D) times that. The earlier end treatment gave 4.6 (D), 6.5 (C) and 21 (B) times
     it, so a bound of 2 times separates the two."""
     assert still_max_speed(position, tmp_path) < 2.0 * no_plate_noise
+
+
+def test_fluid_beside_an_end_sees_one_copy_of_the_plate_whatever_its_height():
+    """Beside an end the fluid sees the plate's own rows of one set only. The row level with
+    a one-row plate (10 ppd) sits on the mid-plane; when the copy it saw followed its side
+    of the mid-plane, a vibration of 1e-9 m switched it, and the particles at the plate's
+    ends burst in 30 s of still water (README, Hard cases)."""
+    particles, flume, _ = build_geometry(plate_scene("B"))
+    thin = flume.plate
+    plate = (particles.kind == PLATE_TOP) | (particles.kind == PLATE_BOTTOM)
+    idx = np.flatnonzero(plate)
+
+    def seen(x, z):
+        return {i for i in idx if visible(thin, x, z, *particles.pos[i], particles.kind[i])}
+
+    x = thin.x1 + 0.01  # the first fluid column beside the end
+    below, above = seen(x, thin.zm - 1e-9), seen(x, thin.zm + 1e-9)
+    assert below and below == above
+    assert all(particles.kind[i] == PLATE_BOTTOM for i in below)
+    over = seen(thin.x1 - 0.01, thin.zm + 0.02)  # over the plate: the top set and its ghosts
+    assert over and all(particles.kind[i] == PLATE_TOP for i in over)
+

@@ -39,9 +39,11 @@ def test_settling_leaves_the_fluid_at_rest_at_t0_with_the_piston_where_it_starts
     assert sim.t == pytest.approx(0.05)
 
 
-def test_damping_takes_the_kinetic_energy_out(tmp_path):
+def test_damping_takes_the_kinetic_energy_out():
     """Settling longer leaves less motion to damp: the fluid speed just before the reset
-    falls with the settling time (tau = 4 h / c0 = 0.057 s here)."""
+    falls with the settling time (tau = 4 h / c0 = 0.057 s here). Measured: to 0.27 times
+    from 0.05 to 0.5 s of settling, and to 0.87 times with the damping off (tau = 1e9 s),
+    so a bound of one half tells the two apart."""
     speeds = []
     for duration in (0.05, 0.5):
         solver = build_solver(_piston_tank(duration))
