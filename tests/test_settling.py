@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from conftest import SpeedLog
 
 from sphwave.build import build_solver
 from sphwave.particles import FLUID, MOVING
@@ -48,21 +49,10 @@ def test_damping_takes_the_kinetic_energy_out():
     for duration in (0.05, 0.5):
         solver = build_solver(_piston_tank(duration))
         peak = []
-        settle(solver, duration, 4 * 0.2 / solver.eos.c0, {"peek": _Peek(peak)})
-        speeds.append(peak[-1])
+        log = SpeedLog(peak, IterationInterval(1))  # after each settling step
+        settle(solver, duration, 4 * 0.2 / solver.eos.c0, {"peek": log})
+        speeds.append(peak[-1][1])
     assert speeds[1] < 0.5 * speeds[0]
-
-
-class _Peek:
-    """The largest fluid speed after each settling step."""
-
-    def __init__(self, out):
-        self.schedule = IterationInterval(1)
-        self.out = out
-
-    def __call__(self, sim):
-        p = sim.solver.particles
-        self.out.append(float(np.sqrt((p.vel[p.kind == FLUID] ** 2).sum(axis=1)).max()))
 
 
 def test_settling_a_dam_break_is_refused():

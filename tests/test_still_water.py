@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import SpeedLog
 
 from sphwave.particles import FLUID
 from sphwave.probes import Interpolator
@@ -39,22 +40,10 @@ def tank(request, tmp_path_factory):
     sim = make_simulation(scene, tmp_path_factory.mktemp("still"), progress=False)
     mass0 = math.fsum(sim.solver.particles.mass[sim.solver.particles.kind == FLUID])
     speeds = []
-    sim.callbacks["speed"] = _SpeedLog(speeds)
+    # every 0.01 s: the start-up peaks last about 0.05 s
+    sim.callbacks["speed"] = SpeedLog(speeds, TimeInterval(0.01))
     sim.run()
     return sim, mass0, np.array(speeds)
-
-
-class _SpeedLog:
-    """The largest fluid speed every 0.01 s (the start-up peaks last about 0.05 s)."""
-
-    def __init__(self, out):
-        self.schedule = TimeInterval(0.01)
-        self.out = out
-
-    def __call__(self, sim):
-        p = sim.solver.particles
-        f = p.kind == FLUID
-        self.out.append((sim.t, float(np.sqrt((p.vel[f] ** 2).sum(axis=1)).max())))
 
 
 def test_no_particle_leaves_and_mass_is_exact(tank):
