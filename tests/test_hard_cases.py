@@ -180,10 +180,11 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
 def test_steep_solitary_over_plate_c_full(tmp_path):
     """20 ppd, 18 m, to 10 s, with the walls' Lennard-Jones force the scene names (without
     it the watchdog stopped it at 7.07 s, a fluid particle sinking into the bed by the
-    stopped piston's foot). Measured 2026-12-14: density 956-1032 kg/m^3, W = 100.8 J/m,
-    gain 90.3 J/m, the still twin's drift 29.7 J/m: 40.2 J/m (39.9 %)
-    of W dissipated. The drift is mostly the 20-ppd still-water growth at cfl 0.2 (README,
-    Still water): the twin's largest speed reaches 0.13 m/s by 10 s."""
+    stopped piston's foot). Measured 2026-12-16 (Verlet density update, one copy of the
+    plate's rows beside its ends; 4,222 s for both runs): density 968-1025 kg/m^3, W =
+    117.1 J/m (the long-wave estimate, hydrostatic pressure on the Goring stroke, gives
+    115.3), gain 80.4 J/m, the still twin's drift 2.0 J/m: 38.6 J/m (33.0 %) of W
+    dissipated."""
     check_piston_case(steep_scene(), tmp_path)
 
 
