@@ -4,7 +4,8 @@ With rates f^n = (a, drho/dt = D, XSPH correction) evaluated at step n:
     predictor:  r^{n+1/2} = r^n + dt/2 (v^n + xsph^n),  v^{n+1/2} = v^n + dt/2 a^n,
                 rho^{n+1/2} = rho^n + dt/2 D^n
     corrector (rates at n+1/2):
-                v^{n+1} = v^n + dt a^{n+1/2},  r^{n+1} = r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2})
+                v^{n+1} = v^n + dt a^{n+1/2},
+                r^{n+1} = r^n + dt/2 (v^n + v^{n+1}) + dt xsph^{n+1/2}
     density, `"verlet"` (the default): advanced like a position, with the rates at n+1,
                 rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}                        (`close_density`)
     density, `"midpoint"` (the seed's Eq. 12, DualSPHysics' symplectic):
@@ -16,9 +17,16 @@ the only viscosity is molecular. In the 1 m still tank with laminar viscosity al
 to 1.64 % of sqrt(g h) by 4.6 s at 10 ppd and to 3.4 % by 5 s at 20 ppd (twice the rate, as
 w ~ c0/dp predicts); the Verlet update, which alternates density and velocity like position
 and velocity, does not grow (tests/test_numerics.py; README, Still water). Both are second
-order; both cost two force evaluations per step. Boundary particles take only the density
-updates, clamped at rho0 from below so that walls never attract the fluid (not the thin
-plate's particles, whose ghosts must carry the extrapolated pressure: see geometry.py).
+order; both cost two force evaluations per step.
+
+The position takes its velocity by the trapezoidal rule and the XSPH correction (seed Eq. 13)
+by the midpoint rule, dt xsph^{n+1/2}: both second order. Closing the step as seed Eq. 12
+reads with Eq. 13's velocity, r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2}), would count xsph^n
+for the first half step, an O(dt^2) error a step (first order in dt: docs/notebook.md).
+
+Boundary particles take only the density updates, clamped at rho0 from below so that walls
+never attract the fluid (not the thin plate's particles, whose ghosts must carry the
+extrapolated pressure: see geometry.py).
 
 Time step (Monaghan & Kos 1999): dt = cfl * min(min_a sqrt(h/|a_a|), min_a h/(c0 + s_a)),
 s_a = max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|.
@@ -42,21 +50,22 @@ def _advanced(rho_from, rate, step, kind, rho0):
 
 
 @njit(cache=True, parallel=True)
-def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n):
-    """Keep v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
+def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_n):
+    """Keep r, v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
         rho_n[i] = rho[i]
         rho[i] = _advanced(rho[i], drho[i], half, kind[i], rho0)
         if kind[i] == FLUID:
             for d in range(2):
+                pos_n[i, d] = pos[i, d]
                 vel_n[i, d] = vel[i, d]
                 pos[i, d] += half * (vel[i, d] + xsph[i, d])
                 vel[i, d] += half * acc[i, d]
 
 
 @njit(cache=True, parallel=True)
-def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n, midpoint):
+def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_n, midpoint):
     """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2; the
     density too when `midpoint` (the seed's), else it stays at n + 1/2 for `close_density`."""
     half = 0.5 * dt
@@ -66,7 +75,7 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, vel_n, rho_n, midp
         if kind[i] == FLUID:
             for d in range(2):
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
-                pos[i, d] += half * (vel[i, d] + xsph[i, d])
+                pos[i, d] = pos_n[i, d] + half * (vel_n[i, d] + vel[i, d]) + dt * xsph[i, d]
 
 
 @njit(cache=True, parallel=True)

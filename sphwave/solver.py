@@ -69,6 +69,7 @@ class Solver:
         self.drho = np.zeros(n)
         self.xsph_vel = np.zeros((n, 2))
         self.visc_rate = np.zeros(n)
+        self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
         self._moving = p.kind == MOVING
@@ -150,11 +151,11 @@ class Solver:
         p = self.particles
         midpoint = self.density_update == "midpoint"
         predictor(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
-                  self.eos.rho0, self._vel_n, self._rho_n)
+                  self.eos.rho0, self._pos_n, self._vel_n, self._rho_n)
         self.move_boundaries(self.t + 0.5 * dt)
         self.rates()
         corrector(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
-                  self.eos.rho0, self._vel_n, self._rho_n, midpoint)
+                  self.eos.rho0, self._pos_n, self._vel_n, self._rho_n, midpoint)
         self.t += dt
         self.steps += 1
         self.dt = dt

@@ -41,3 +41,41 @@ def test_overrides_after_a_list_option_reach_the_scene(tmp_path, capsys):
     assert main(argv) == 2
     assert "resolution.dp" in capsys.readouterr().err
     assert not out.exists()
+
+
+FLUME = str(CASE)
+PLATELESS = FLUME  # the flume case has no [plate]
+
+
+@pytest.mark.parametrize(
+    "argv, named",
+    [
+        (["run", "nope.toml"], "nope.toml"),
+        (["run", FLUME, "--end-time", "-1"], "--end-time"),
+        (["validate", "{tmp}"], "not a run"),
+        (["gauges", "{tmp}", "--x", "1", "--point", "1", "2", "3"], "--point"),
+        (["gauges", "{tmp}", "--x", "1", "-o", "{tmp}/g.txt"], ".csv or .h5"),
+        (["render", "{tmp}", "--xlim", "2", "1"], "--xlim"),
+        (["render", "{tmp}", "--all", "-o", "{tmp}/a.png"], "--all"),
+        (["render", "{tmp}", "--movie", "-o", "{tmp}/m.avi"], ".mp4 or .gif"),
+        (["study", "plate-positions", "--case", PLATELESS, "-o", "{tmp}/s"], "[plate]"),
+        (["study", "accuracy", FLUME, "gauges.x=[1.0]", "wavemaker.kind=none",
+          "-o", "{tmp}/a"], "[wavemaker]"),
+        (["bench", "--dp", "0.05", "physics.xspj=0"], "physics.xspj"),
+    ],
+)
+def test_every_command_refuses_bad_input_with_status_2(tmp_path, capsys, argv, named):
+    """One line on stderr that names what is wrong, status 2, and nothing written."""
+    before = set(tmp_path.iterdir())
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert named in err and err.startswith("sphwave: error:") and "\n" not in err, err
+    assert set(tmp_path.iterdir()) == before
+
+
+def test_overrides_to_a_command_without_a_scene_are_refused(tmp_path, capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["validate", str(tmp_path), "time.end=3"])
+    assert stop.value.code == 2
+    assert "takes no scene overrides: time.end=3" in capsys.readouterr().err

@@ -4,10 +4,10 @@ Invariants checked in every case: no NaN/Inf, mass exactly conserved, no fluid p
 the tank or inside a solid (the watchdog also checks these every 10 steps and would stop the
 run), density within a stated band, energy bounded - and where a piston moves, the energy
 budget: the work it did equals the gain in kinetic + potential + elastic energy plus what was
-dissipated, with the dissipated share in [0, stated maximum]. The gain is counted beyond what
-the same tank gains with its piston held at rest (`still_drift`): a lattice of particles
-settling lifts the fluid's centre of mass by a fraction of a millimetre, which in an 18 m flume
-is several J/m of potential energy that no piston put there.
+dissipated, with the dissipated share near what was measured for that scene. The gain is
+counted beyond what the same tank gains with its piston held at rest (`still_drift`): a lattice
+of particles settling lifts the fluid's centre of mass by a fraction of a millimetre, which in
+an 18 m flume is several J/m of potential energy that no piston put there.
 """
 
 import math
@@ -74,24 +74,24 @@ def still_drift(scene, outdir):
     return energy[-1] - energy[0]
 
 
-def assert_energy_budget(energy, work, max_dissipated, drift):
-    """0 <= dissipated = W - (dE - drift) <= max_dissipated * W, dE the gain in total energy
-    and drift the still tank's (`still_drift`), with a slack of 2 % of W for the trapezoidal
-    work and the face pressure interpolated half a spacing in front of the piston."""
+def dissipated_fraction(energy, work, drift) -> float:
+    """(W - (dE - drift)) / W: the share of the piston's work W that the tank did not keep,
+    dE the gain in total energy and drift the still tank's (`still_drift`)."""
     w, de = work[-1], energy[-1] - energy[0] - drift
     assert w > 0
-    dissipated = w - de
-    assert -0.02 * w <= dissipated <= max_dissipated * w, (w, de, drift)
+    return (w - de) / w
 
 
-def check_piston_case(scene, outdir):
+def check_piston_case(scene, outdir, dissipated, width):
     """Run a scene with a moving piston: every invariant, the density within 5 % of rho0
     (the hydrostatic compression is g h / c0^2 = 1 % at the bed, a wave adds g H / c0^2, 0.5 %
     at H/h = 0.5, a water hammer u / c0, 1.4 % at 0.2 m/s: 5 % leaves room for slamming
-    peaks), and the budget with at most half of the piston's work dissipated."""
+    peaks), and the energy budget: the dissipated share of the piston's work within `width`
+    of the `dissipated` share measured for that scene (each caller says why its width)."""
     sim, mass0 = run(scene, outdir)
     energy, work = assert_invariants(sim, mass0, outdir, rho_band=0.05)
-    assert_energy_budget(energy, work, 0.5, still_drift(scene, Path(outdir) / "still"))
+    share = dissipated_fraction(energy, work, still_drift(scene, Path(outdir) / "still"))
+    assert share == pytest.approx(dissipated, abs=width), (share, work[-1])
 
 
 class FrontTracker:
@@ -173,7 +173,11 @@ def test_steep_solitary_over_plate_c_short(tmp_path):
     """H/h = 0.5 (the piston strokes 0.33 m) over a plate at C: it breaks on the plate."""
     scene = steep_scene("domain.length=4.0", "plate.start=1.5", "gauges.x=[1.0,2.0]",
                         "time.end=3.5", "resolution.dp=0.02")
-    check_piston_case(scene, tmp_path)
+    # Measured 2026-12-16: 28.9 % of W = 119.0 J/m dissipated; rerun with the fluid moved by
+    # 1e-12 m (round-off), 28.0 and 28.2 %: the breaking is chaotic. Width: 2 points for
+    # measuring W (trapezoidal work, face pressure half a spacing in front of the piston)
+    # plus five times that 0.9-point spread.
+    check_piston_case(scene, tmp_path, dissipated=0.289, width=0.065)
 
 
 @pytest.mark.slow
@@ -184,8 +188,9 @@ def test_steep_solitary_over_plate_c_full(tmp_path):
     plate's rows beside its ends; 4,222 s for both runs): density 968-1025 kg/m^3, W =
     117.1 J/m (the long-wave estimate, hydrostatic pressure on the Goring stroke, gives
     115.3), gain 80.4 J/m, the still twin's drift 2.0 J/m: 38.6 J/m (33.0 %) of W
-    dissipated."""
-    check_piston_case(steep_scene(), tmp_path)
+    dissipated. Width as the short case's: 2 points for measuring W, five times the
+    short case's round-off spread (0.9 points)."""
+    check_piston_case(steep_scene(), tmp_path, dissipated=0.330, width=0.065)
 
 
 def impulsive_scene(*overrides):
@@ -196,7 +201,10 @@ def test_impulsive_piston_short(tmp_path):
     """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
     rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
     scene = impulsive_scene("time.end=1.5", "resolution.dp=0.02")
-    check_piston_case(scene, tmp_path)
+    # Measured 2026-12-16: 16.8 % of W = 30.8 J/m dissipated; with the fluid moved by 1e-12 m,
+    # 16.87 and 16.81 %. Width: 2 points for measuring W plus five times that 0.07-point
+    # spread.
+    check_piston_case(scene, tmp_path, dissipated=0.168, width=0.025)
 
 
 @pytest.mark.slow
@@ -204,8 +212,10 @@ def test_impulsive_piston_full(tmp_path):
     """20 ppd to 6 s, with the walls' Lennard-Jones force the scene names (without it the
     watchdog stopped it at 2.63 s, a fluid particle in the piston's first column). Measured
     2026-12-15 (Verlet density update, 230 s for both runs): W = 27.6 J/m, gain 23.1 J/m,
-    drift 0.2 J/m: 4.7 J/m (17.0 %) dissipated, density 987-1028 kg/m^3."""
-    check_piston_case(impulsive_scene(), tmp_path)
+    drift 0.2 J/m: 4.7 J/m (17.0 %) dissipated, density 987-1028 kg/m^3 (18.6 % with the
+    seed's density update). Width: 2 points for measuring W, and 0.5 for round-off (five
+    times the short case's spread)."""
+    check_piston_case(impulsive_scene(), tmp_path, dissipated=0.170, width=0.025)
 
 
 @pytest.mark.slow
@@ -214,19 +224,24 @@ def test_plate_at_free_surface_full(tmp_path):
     the plate's edges, 10 particles per depth, to 13 s. Measured 2026-12-15 (Verlet density
     update, one copy of the plate's rows beside its ends; 655 s for both runs): W = 36.6 J/m,
     the tank's gain 46.0 J/m of which 11.1 J/m the still tank's drift: 1.6 J/m (4.5 % of W)
-    dissipated, density 992-1012 kg/m^3."""
+    dissipated, density 992-1012 kg/m^3 (4.9 % with the seed's density update). Width: 2
+    points for measuring W and 1 for the run-to-run change seen between those two updates:
+    a tenfold over-dissipation, or none, fails."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
-    check_piston_case(scene, tmp_path)
+    check_piston_case(scene, tmp_path, dissipated=0.045, width=0.03)
 
 
 @pytest.mark.slow
 def test_long_still_water_with_plate(tmp_path):
-    """30 s of still water with the plate at B, after 1 s of settling before t = 0: no
-    drift, no spurious currents above 1 % of sqrt(g h) from t = 0, no particle settling
-    through the plate. Measured 2026-12-15 (Verlet density update, one copy of the plate's
-    own rows beside its ends; 805 s): largest speed 0.91 % at 0.43 s, 0.14-0.90 % after,
-    the highest by the end walls at 15-18 s; density 1000.6-1009.4 kg/m^3 (band 2 %). Until
-    the end rule changed the particles under the plate's ends burst to 1.50 % at 27.40 s."""
+    """30 s of still water with the plate at B, after 1 s of settling before t = 0, with
+    Monaghan's artificial viscosity (alpha = 0.01, as DualSPHysics runs still water) beside the
+    laminar and the walls' Lennard-Jones force: not the seed's physics (README, Hard cases,
+    says so). No drift, no spurious currents above 1 % of sqrt(g h) from t = 0, no particle
+    settling through the plate. Measured 2026-12-15 (Verlet density update, one copy of the
+    plate's own rows beside its ends; 805 s): largest speed 0.91 % at 0.43 s, 0.14-0.90 %
+    after, the highest by the end walls at 15-18 s; density 1000.6-1009.4 kg/m^3 (band 2 %).
+    Until the end rule changed the particles under the plate's ends burst to 1.50 % at
+    27.40 s."""
     scene = load_scene(CASES / "solitary_plate.toml",
                        ["wavemaker.kind=none", "time.end=30", "time.settle=1", "output.vtu=false",
                         "physics.viscosity=laminar+artificial",

@@ -1,17 +1,21 @@
 """Numerics that pin the method: MLS exactness, symplectic order, the time-step rule."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from sphwave.integrate import close_density, corrector, predictor
+from sphwave.build import build_solver
+from sphwave.integrate import predictor
 from sphwave.kernels import make_kernel
 from sphwave.neighbors import cell_of_particles, counting_sort, make_grid
 from sphwave.particles import FIXED, FLUID
 from sphwave.physics.filters import filter_density
 from sphwave.run import make_simulation
-from sphwave.scene import scene_from_dict
+from sphwave.scene import load_scene, scene_from_dict
+
+CASES = Path(__file__).parents[1] / "cases"
 
 
 @pytest.mark.parametrize("name", ["cubic", "wendland"])
@@ -40,30 +44,51 @@ def test_mls_filter_reproduces_a_linear_density_exactly(name):
     assert np.max(np.abs(shepard - rho)) > 1e-3  # Shepard is not exact: the test can fail
 
 
-def _step(pos, vel, rho, kind, rates, dt, midpoint, work):
-    """One step of the solver's stepper (solver.Solver.step without the particle system)."""
-    xsph = np.zeros_like(pos)
-    acc, drho = rates(pos, vel, rho)
-    predictor(pos, vel, rho, kind, acc, drho, xsph, dt, -1e9, *work)
-    acc, drho = rates(pos, vel, rho)
-    corrector(pos, vel, rho, kind, acc, drho, xsph, dt, -1e9, *work, midpoint)
-    if not midpoint:
-        close_density(rho, kind, rates(pos, vel, rho)[1], dt, -1e9)
+def _oscillator_solver(rates):
+    """A real Solver (a 0.2 m tank, no filter, no piston) whose pair loop is replaced by
+    `rates(solver) -> (acc, drho)` over its fluid: `Solver.step` itself - the predictor, the
+    rates at n + 1/2, the corrector, the re-sort, the end-of-step rates reused by the next
+    step and the Verlet density close - is what advances it."""
+    scene = scene_from_dict({"domain": {"length": 0.2, "depth": 0.08, "height": 0.12},
+                             "resolution": {"dp": 0.02}, "wavemaker": {"kind": "none"},
+                             "physics": {"density_filter": "none", "boundary": "dbc",
+                                         "xsph": 0.0},
+                             "time": {"density_update": "verlet"}})
+    s = build_solver(scene)
+
+    def substitute():
+        fluid = s.particles.kind == FLUID
+        acc, drho = rates(s)
+        s.acc[:] = 0.0
+        s.drho[:] = 0.0
+        s.acc[fluid], s.drho[fluid] = acc[fluid], drho[fluid]
+
+    s.rates = substitute
+    s.rates()
+    return s
 
 
 def _oscillator_error(dt: float, midpoint: bool, t_end: float = 2.0,
                       omega: float = 3.0) -> float:
-    """Stepper on x'' = -omega^2 x, rho' = -x (both exact solutions known)."""
-    pos, vel, rho = np.array([[1.0, 0.0]]), np.zeros((1, 2)), np.array([0.0])
-    kind = np.array([FLUID], dtype=np.int8)
-    work = (np.empty((1, 2)), np.empty(1))
-    def rates(pos, vel, rho):
-        return -omega**2 * pos, -pos[:, 0].copy()
+    """Each fluid particle on x'' = -omega^2 (x - x0), rho' = -(x - x0) (exact solutions
+    known), started at x - x0 = 1, rho = 0; the largest error at t_end."""
+    def rates(s):
+        off = s.particles.pos - s.particles.pos0
+        return -omega**2 * off * np.array([1.0, 0.0]), -off[:, 0]
+
+    s = _oscillator_solver(rates)
+    s.density_update = "midpoint" if midpoint else "verlet"
+    p = s.particles
+    f = p.kind == FLUID
+    p.pos[f, 0] = p.pos0[f, 0] + 1.0
+    p.rho[f] = 0.0
+    s.rates()
     for _ in range(round(t_end / dt)):
-        _step(pos, vel, rho, kind, rates, dt, midpoint, work)
-    x_exact = math.cos(omega * t_end)
-    rho_exact = -math.sin(omega * t_end) / omega
-    return max(abs(pos[0, 0] - x_exact), abs(rho[0] - rho_exact))
+        s.step(dt)
+    f = p.kind == FLUID
+    x_err = np.abs(p.pos[f, 0] - p.pos0[f, 0] - math.cos(omega * t_end)).max()
+    rho_err = np.abs(p.rho[f] + math.sin(omega * t_end) / omega).max()
+    return max(x_err, rho_err)
 
 
 @pytest.mark.parametrize("midpoint", [False, True])
@@ -76,15 +101,23 @@ def test_symplectic_stepper_is_second_order(midpoint):
 def _sound_wave_amplitude(midpoint: bool, w_dt: float = 0.5, steps: int = 2000) -> float:
     """A sound wave's two variables, rho' = -w u, u' = w rho (the acceleration from the
     density, the density rate from the velocity, as in the SPH continuity and momentum
-    equations): its amplitude sqrt(rho^2 + u^2) after `steps` steps, from 1."""
-    pos, vel, rho = np.zeros((1, 2)), np.zeros((1, 2)), np.array([1.0])
-    kind = np.array([FLUID], dtype=np.int8)
-    work = (np.empty((1, 2)), np.empty(1))
-    def rates(pos, vel, rho):
-        return np.array([[rho[0], 0.0]]), -vel[:, 0].copy()
+    equations), with w = 1 and dt = w_dt, stepped by `Solver.step`: the largest amplitude
+    sqrt(rho^2 + u^2) over the fluid after `steps` steps, from 1."""
+    def rates(s):
+        p = s.particles
+        acc = np.zeros_like(p.pos)
+        acc[:, 0] = p.rho
+        return acc, -p.vel[:, 0].copy()
+
+    s = _oscillator_solver(rates)
+    s.density_update = "midpoint" if midpoint else "verlet"
+    p = s.particles
+    p.rho[p.kind == FLUID] = 1.0
+    s.rates()
     for _ in range(steps):
-        _step(pos, vel, rho, kind, rates, w_dt, midpoint, work)
-    return math.hypot(rho[0], vel[0, 0])
+        s.step(w_dt)
+    f = p.kind == FLUID
+    return float(np.hypot(p.rho[f], p.vel[f, 0]).max())
 
 
 def test_seed_density_update_lets_a_sound_wave_grow_and_verlet_does_not():
@@ -99,13 +132,52 @@ def test_seed_density_update_lets_a_sound_wave_grow_and_verlet_does_not():
                for n in (1, 3, 1000, 2000))
 
 
+def _dam_break_state(dt: float, t_end: float, overrides: list[str]) -> np.ndarray:
+    """The real SPH rates and step on a coarse dam break (walls, fixed dt): each fluid
+    particle's (x, z, u, w, rho) at t_end, in particle-id order."""
+    scene = load_scene(CASES / "dam_break.toml", ["resolution.dp=0.0146", *overrides])
+    s = build_solver(scene)
+    for _ in range(round(t_end / dt)):
+        s.step(dt)
+    p = s.particles
+    f = p.kind == FLUID
+    return np.column_stack([p.pos[f], p.vel[f], p.rho[f]])[np.argsort(p.pid[f])]
+
+
+DELTA_SPH_VERLET = pytest.mark.xfail(strict=True, reason=(
+    "first order: the Verlet close rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1} takes D from the "
+    "end-of-step rates, evaluated at rho^{n+1/2}; the continuity part does not depend on rho, "
+    "the delta-SPH diffusion does, so its lag costs O(dt^2) a step (measured order 1.0-1.2; "
+    "docs/notebook.md, 2026-12-16)"))
+
+
+@pytest.mark.parametrize("overrides", [
+    pytest.param(["physics.viscosity=laminar", "physics.density_diffusion=none",
+                  "physics.xsph=0.5"], id="laminar+xsph"),
+    pytest.param(["physics.density_diffusion=none"], id="artificial"),
+    pytest.param(["time.density_update=midpoint"], id="artificial+delta-midpoint"),
+    pytest.param([], id="artificial+delta-verlet", marks=DELTA_SPH_VERLET),
+])
+def test_real_step_converges_at_second_order_in_time(overrides):
+    """The solver's own step on the full SPH rates (the dam break at a/10: walls, their
+    clamp, the free surface): halving dt twice at a fixed end time (40 steps of 1e-4 s; the
+    stable dt is 1.7e-4 s) shrinks the change of every variable by 4 each time. Measured
+    orders 1.90-2.04; the bar is 2 +- 0.15. (A per-pair switch, artificial viscosity's
+    v.r < 0, is crossed a fixed number of times whatever dt, so it keeps the order.)"""
+    dt0 = 1.0e-4
+    states = [_dam_break_state(dt0 / k, 40 * dt0, overrides) for k in (1, 2, 4)]
+    coarse = np.abs(states[0] - states[1]).max(axis=0)
+    fine = np.abs(states[1] - states[2]).max(axis=0)
+    assert np.log2(coarse / fine) == pytest.approx(np.full(5, 2.0), abs=0.15)
+
+
 def test_boundary_density_is_clamped_at_rho0():
     pos, vel, xsph = np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((1, 2))
     rho = np.array([1000.0])
     kind = np.array([FIXED], dtype=np.int8)
-    vel_n, rho_n = np.empty((1, 2)), np.empty(1)
+    pos_n, vel_n, rho_n = np.empty((1, 2)), np.empty((1, 2)), np.empty(1)
     predictor(pos, vel, rho, kind, np.zeros((1, 2)), np.array([-50.0]), xsph, 0.1, 1000.0,
-              vel_n, rho_n)
+              pos_n, vel_n, rho_n)
     assert rho[0] == 1000.0 and np.all(pos == 0.0)
 
 

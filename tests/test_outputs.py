@@ -7,7 +7,7 @@ import pytest
 
 from sphwave.io.vtu import read_pvd, read_vtu
 from sphwave.run import make_simulation
-from sphwave.scene import load_scene, scene_from_dict
+from sphwave.scene import load_scene, scene_from_dict, write_resolved
 
 
 @pytest.fixture(scope="module")
@@ -20,6 +20,7 @@ def run_dir(tmp_path_factory):
     })
     sim = make_simulation(scene, out, progress=False)
     sim.run()
+    sim.scene = scene
     return out, sim
 
 
@@ -55,9 +56,14 @@ def test_timeseries_has_gauges_and_diagnostics_with_units(run_dir):
 
 
 def test_resolved_scene_reloads_identically(run_dir):
-    out, _ = run_dir
+    """Every section and key, defaults included (frozen dataclasses compare field by field),
+    and a rerun of the resolved file resolves to the same file."""
+    out, sim = run_dir
     scene = load_scene(out / "scene.resolved.toml")
-    assert scene.name == "tiny" and scene.resolution.dp == 0.025 and scene.time.end == 0.2
+    assert scene == sim.scene
+    again = out.parent / "again.toml"
+    write_resolved(scene, again)
+    assert again.read_text() == (out / "scene.resolved.toml").read_text()
 
 
 def test_no_temporary_files_left(run_dir):

@@ -11,6 +11,7 @@ from sphwave.particles import FLUID, PLATE_BOTTOM, PLATE_TOP
 from sphwave.physics.plate import visible
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
+from sphwave.schedules import IterationInterval
 
 G, RHO = 9.81, 1000.0
 
@@ -29,12 +30,44 @@ def plate_scene(position, thickness=0.02, wave=False, end=3.0, dp=0.02, **extra)
     return scene_from_dict(data)
 
 
-def side_of_plate(sim):
-    """+1 above / -1 below the plate's mid-plane for fluid well inside its x-range, by pid."""
-    p = sim.solver.particles
-    thin = sim.solver.flume.plate
-    f = (p.kind == FLUID) & (p.pos[:, 0] > thin.x0 + 0.2) & (p.pos[:, 0] < thin.x1 - 0.2)
-    return dict(zip(p.pid[f], np.sign(p.pos[f, 1] - thin.zm), strict=True))
+class CrossingWatch:
+    """Every step, each fluid particle's move from its last position: one that crosses the
+    plate's mid-plane within the plate's columns (x0 <= x <= x1, its ends included) went
+    through the plate. Going round an end crosses the mid-plane beside it, which is allowed.
+    Collects (t, pid, x at the crossing)."""
+
+    def __init__(self, sim) -> None:
+        self.schedule = IterationInterval(1)
+        self.plate = sim.solver.flume.plate
+        self.last = self._positions(sim)
+        self.crossings = []
+
+    @staticmethod
+    def _positions(sim) -> np.ndarray:
+        p = sim.solver.particles
+        f = p.kind == FLUID
+        out = np.full((p.n, 2), np.nan)
+        out[p.pid[f]] = p.pos[f]
+        return out
+
+    def __call__(self, sim) -> None:
+        now = self._positions(sim)
+        (x0, z0), (x1, z1) = self.last.T, now.T
+        zm = self.plate.zm
+        crossed = np.flatnonzero((z0 - zm) * (z1 - zm) < 0)
+        frac = (zm - z0[crossed]) / (z1[crossed] - z0[crossed])
+        xc = x0[crossed] + frac * (x1[crossed] - x0[crossed])
+        through = (xc >= self.plate.x0) & (xc <= self.plate.x1)
+        self.crossings += [(sim.t, int(i), float(x)) for i, x in
+                           zip(crossed[through], xc[through], strict=True)]
+        self.last = now
+
+
+def watch_crossings(sim) -> CrossingWatch | None:
+    if sim.solver.flume.plate is None:  # a plate on the bed (A) has no fluid below
+        return None
+    sim.callbacks["crossings"] = CrossingWatch(sim)
+    return sim.callbacks["crossings"]
 
 
 def inside_plate(sim):
@@ -49,9 +82,9 @@ def still_b(request, tmp_path_factory):
     than a particle spacing: the single-layer limit)."""
     sim = make_simulation(plate_scene("B", thickness=request.param),
                           tmp_path_factory.mktemp("still_b"), progress=False)
-    before = side_of_plate(sim)
+    watch = watch_crossings(sim)
     sim.run()
-    return sim, before
+    return sim, watch
 
 
 def test_still_pressures_are_hydrostatic_on_both_faces(still_b):
@@ -80,26 +113,25 @@ def test_still_force_is_buoyancy(still_b):
 
 
 def test_no_particle_crosses_the_still_plate(still_b):
-    sim, before = still_b
-    after = side_of_plate(sim)
-    assert all(after.get(pid, s) == s for pid, s in before.items())
+    sim, watch = still_b
+    assert watch.crossings == []
     assert inside_plate(sim) == 0
 
 
 @pytest.mark.parametrize("position", ["A", "B", "C", "D"])
 def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
-    """The seed's wave over a 1 m plate at each position, 4 s (the crest crosses it)."""
+    """The seed's wave over a 1 m plate at each position, 4 s (the crest crosses it): no
+    particle's path goes through the plate at any step, its ends included."""
     scene = plate_scene(position, wave=True, end=4.0)
     sim = make_simulation(scene, tmp_path, progress=False)
     p = sim.solver.particles
     mass0 = math.fsum(p.mass[p.kind == FLUID])
-    before = side_of_plate(sim) if sim.solver.flume.plate is not None else {}
+    watch = watch_crossings(sim)
     sim.run()
     p = sim.solver.particles
     assert math.fsum(p.mass[p.kind == FLUID]) == mass0
     assert inside_plate(sim) == 0
-    after = side_of_plate(sim) if before else {}
-    assert all(after.get(pid, s) == s for pid, s in before.items())
+    assert watch is None or watch.crossings == []
     assert np.isfinite(p.pos).all()
 
 

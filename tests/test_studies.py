@@ -1,33 +1,74 @@
-"""The study commands run end to end on tiny scenes and write their tables and plots."""
+"""The study commands run end to end on tiny scenes, and their tables say what each run's own
+files say."""
 
+import csv
 import json
 import math
+from pathlib import Path
 
+import h5py
+import numpy as np
 import pytest
+from matplotlib.image import imread
 
+from sphwave.build import build_geometry
 from sphwave.cli import main
-from sphwave.scene import scene_from_dict
+from sphwave.scene import load_scene, scene_from_dict
 
 TINY = {"domain": {"length": 2.5}, "wavemaker": {"height": 0.03},
         "gauges": {"x": [1.0, 1.5]}, "time": {"end": 2.2}, "output": {"vtu": False}}
+SHARED_SEED_TABLE = Path(__file__).parents[2] / "shared" / "data" / "seed_tables.csv"
 
 
-def test_accuracy_ladder_writes_table_orders_and_plot(tmp_path):
+def crest_bounds(path: Path, column: int) -> tuple[float, float]:
+    """The crest of a gauge record read with h5py: at least its highest sample, and the
+    parabola through the top three samples adds less than one sample-to-sample change."""
+    with h5py.File(path) as f:
+        eta = f["gauges/eta"][:, column]
+    return float(eta.max()), float(eta.max() + np.abs(np.diff(eta)).max())
+
+
+def assert_image(path: Path) -> None:
+    img = imread(path)
+    assert img.shape[0] > 100 and img.shape[1] > 100 and img.std() > 0.01  # not blank
+
+
+def test_accuracy_ladder_rows_are_the_rungs_runs(tmp_path):
     from sphwave.analysis.accuracy import accuracy_ladder
 
-    rows = accuracy_ladder(scene_from_dict(TINY), [4, 6], tmp_path, progress=False)
+    scene = scene_from_dict(TINY)
+    rows = accuracy_ladder(scene, [4, 6], tmp_path, progress=False)
     assert [r["ppd"] for r in rows] == [4, 6]
-    assert rows[1]["particles"] > rows[0]["particles"] and rows[1]["wall_s"] > 0
-    assert "order_celerity_error" in rows[1]
-    assert "order_celerity_error" in (tmp_path / "accuracy.md").read_text()
-    for name in ("accuracy.csv", "accuracy.md", "accuracy.png", "accuracy.json"):
-        assert (tmp_path / name).stat().st_size > 0
+    for r in rows:
+        rung = tmp_path / f"ppd{r['ppd']:g}"
+        resolved = load_scene(rung / "scene.resolved.toml")
+        assert resolved.resolution.dp == pytest.approx(0.2 / r["ppd"])
+        assert r["particles"] == build_geometry(resolved)[0].n
+        for j, x in enumerate(TINY["gauges"]["x"]):
+            lo, hi = (c / 0.03 - 1.0 for c in crest_bounds(rung / "timeseries.h5", j))
+            least = 0.0 if lo <= 0.0 <= hi else min(abs(lo), abs(hi))
+            assert least - 1e-12 <= r[f"crest_error_x{x:g}"] <= max(abs(lo), abs(hi)) + 1e-12
+    with open(tmp_path / "accuracy.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert [int(t["particles"]) for t in table] == [r["particles"] for r in rows]
+    assert json.loads((tmp_path / "accuracy.json").read_text())[1]["steps"] == rows[1]["steps"]
+    assert_image(tmp_path / "accuracy.png")
 
 
 TINY_PLATE = ('name = "p"\n[domain]\nlength = 2.5\n[resolution]\ndp = 0.04\n'
               '[wavemaker]\nheight = 0.03\n[time]\nend = 2.2\n[gauges]\n'
               'x = [0.8, 1.4, 2.0]\n[plate]\nstart = 1.0\nlength = 0.8\n'
               'thickness = 0.04\n[output]\nvtu = false\n')
+
+
+def test_ladder_orders_recover_a_known_order(tmp_path):
+    """Errors e = 5 / ppd^1.5 on three rungs: each rung's observed order is 1.5."""
+    from sphwave.analysis.accuracy import _finish
+
+    rows = [{"ppd": n, "particles": 10 * n, "steps": n, "wall_s": 1.0,
+             "celerity_error": 5.0 / n**1.5} for n in (10, 20, 40)]
+    _finish(rows, tmp_path)
+    assert [r["order_celerity_error"] for r in rows[1:]] == pytest.approx([1.5, 1.5])
 
 
 def test_richardson_order_recovers_a_known_order():
@@ -40,30 +81,47 @@ def test_richardson_order_recovers_a_known_order():
     assert math.isnan(richardson_order([1.0, 1.1, 1.15], [10, 20, 30]))  # ratio not constant
 
 
-def test_plate_ladder_is_self_converged_against_its_finest_rung(tmp_path):
+def test_plate_ladder_compares_each_rung_with_the_finest(tmp_path):
+    """A plate's reference is the finest rung: the coarse rung's error is its own value (as
+    its files give it) over the finest's, and the crests are the gauges' records'."""
     from sphwave.analysis.accuracy import accuracy_ladder
-    from sphwave.scene import load_scene
 
     case = tmp_path / "plate.toml"
     case.write_text(TINY_PLATE)
     rows = accuracy_ladder(load_scene(case), [8, 10], tmp_path / "ladder", progress=False)
-    assert rows[1]["peak_force_N_per_m_error_vs_finest"] == 0.0
-    assert rows[0]["peak_force_N_per_m"] > 0 and rows[0]["crest_x0.8"] > 0
-    assert "order_peak_force_N_per_m_error_vs_finest" in rows[1]
-    assert "celerity_error" not in rows[0]  # theory does not hold over a plate
+    coarse, fine = rows
+    assert coarse["peak_force_N_per_m_error_vs_finest"] == pytest.approx(
+        abs(coarse["peak_force_N_per_m"] / fine["peak_force_N_per_m"] - 1.0))
+    for r in rows:
+        with h5py.File(tmp_path / "ladder" / f"ppd{r['ppd']:g}" / "timeseries.h5") as f:
+            wave_force = f["plate/force_z"][:] - f["plate/force_z"][0]
+        # a running mean's peak is at most the record's own
+        assert 0.0 < r["peak_force_N_per_m"] <= np.abs(wave_force).max()
+        lo, hi = crest_bounds(tmp_path / "ladder" / f"ppd{r['ppd']:g}" / "timeseries.h5", 0)
+        assert lo <= r["crest_x0.8"] <= hi
+    assert "celerity_error" not in coarse  # theory does not hold over a plate
 
 
 def test_plate_study_cli(tmp_path, capsys):
+    """Both positions run to the end (8 ppd: at 5 ppd the fluid in the 1.5-spacing gap under
+    the plate at B is pushed into the bed at 0.44 s and the watchdog stops the run), and each
+    row's maxima are its own gauge records'."""
     case = tmp_path / "plate.toml"
     case.write_text(TINY_PLATE)
     out = tmp_path / "study"
     assert main(["study", "plate-positions", "--case", str(case), "--positions", "B", "D",
-                 "-o", str(out), "-q"]) == 0
+                 "-o", str(out), "-q", "resolution.dp=0.025"]) == 0
     rows = json.loads((out / "study.json").read_text())
     assert [r["position"] for r in rows] == ["B", "D"]
-    assert rows[0]["seed_max_H_over_h_gauge_I"] == pytest.approx(0.119252)
-    assert rows[0]["max_wave_force_N_per_m"] > 0 and rows[0]["max_nondim_pressure"] > 0
-    assert rows[1]["max_nondim_pressure"] >= 0  # D: the crest has not reached x = 1.4 m yet
-    for name in ("study.csv", "study.md", "eta_gauge_II.png", "force_z.png"):
-        assert (out / name).exists()
+    with open(SHARED_SEED_TABLE) as fh:  # the published table, not the package's copy
+        seed = {r["position"]: r for r in csv.DictReader(x for x in fh if x[0] != "#")}
+    for r in rows:
+        assert r["status"] == "ok"
+        assert r["seed_max_H_over_h_gauge_I"] == float(seed[r["position"]]
+                                                       ["max_H_over_h_gauge_I"])
+        for j, name in enumerate(("I", "II", "III")):
+            lo, hi = crest_bounds(out / r["position"] / "timeseries.h5", j)
+            assert lo / 0.2 <= r[f"max_H_over_h_gauge_{name}"] <= hi / 0.2
+    for name in ("eta_gauge_II.png", "force_z.png"):
+        assert_image(out / name)
     assert "| position |" in capsys.readouterr().out
