@@ -211,24 +211,25 @@ def test_impulsive_piston_short(tmp_path):
 def test_impulsive_piston_full(tmp_path):
     """20 ppd to 6 s, with the walls' Lennard-Jones force the scene names (without it the
     watchdog stopped it at 2.63 s, a fluid particle in the piston's first column). Measured
-    2026-12-15 (Verlet density update, 230 s for both runs): W = 27.6 J/m, gain 23.1 J/m,
-    drift 0.2 J/m: 4.7 J/m (17.0 %) dissipated, density 987-1028 kg/m^3 (18.6 % with the
-    seed's density update). Width: 2 points for measuring W, and 0.5 for round-off (five
-    times the short case's spread)."""
-    check_piston_case(impulsive_scene(), tmp_path, dissipated=0.170, width=0.025)
+    2026-12-16 (XSPH by the midpoint rule, Verlet density update): W = 27.69 J/m, gain
+    23.45 J/m, drift 0.16 J/m: 4.40 J/m (15.9 %) dissipated, density 987-1027 kg/m^3 (17.0 %
+    before the XSPH change, 18.6 % with the seed's density update). Width: 2 points for
+    measuring W, and 0.5 for round-off (five times the short case's spread)."""
+    check_piston_case(impulsive_scene(), tmp_path, dissipated=0.159, width=0.025)
 
 
 @pytest.mark.slow
 def test_plate_at_free_surface_full(tmp_path):
     """The seed's wave over the plate at D (top face at the still-water level): slamming on
-    the plate's edges, 10 particles per depth, to 13 s. Measured 2026-12-15 (Verlet density
-    update, one copy of the plate's rows beside its ends; 655 s for both runs): W = 36.6 J/m,
-    the tank's gain 46.0 J/m of which 11.1 J/m the still tank's drift: 1.6 J/m (4.5 % of W)
-    dissipated, density 992-1012 kg/m^3 (4.9 % with the seed's density update). Width: 2
-    points for measuring W and 1 for the run-to-run change seen between those two updates:
-    a tenfold over-dissipation, or none, fails."""
+    the plate's edges, 10 particles per depth, to 13 s. Measured 2026-12-16 (XSPH by the
+    midpoint rule, Verlet density update, one copy of the plate's rows beside its ends; 727 s
+    for both runs): W = 36.62 J/m, the tank's gain 45.73 J/m of which 11.00 J/m the still
+    tank's drift: 1.90 J/m (5.2 % of W) dissipated, density 993-1012 kg/m^3 (4.5 % before
+    the XSPH change, 4.9 % with the seed's density update). Width: 2 points for measuring W
+    and 1 for the run-to-run change seen between code versions: a tenfold over-dissipation,
+    or none, fails."""
     scene = load_scene(CASES / "solitary_plate.toml", ["plate.position=D", "output.vtu=false"])
-    check_piston_case(scene, tmp_path, dissipated=0.045, width=0.03)
+    check_piston_case(scene, tmp_path, dissipated=0.052, width=0.03)
 
 
 @pytest.mark.slow

@@ -113,6 +113,8 @@ def test_plate_study_cli(tmp_path, capsys):
                  "-o", str(out), "-q", "resolution.dp=0.025"]) == 0
     rows = json.loads((out / "study.json").read_text())
     assert [r["position"] for r in rows] == ["B", "D"]
+    if not SHARED_SEED_TABLE.is_file():
+        pytest.skip(f"{SHARED_SEED_TABLE}: the project's shared data is not beside this checkout")
     with open(SHARED_SEED_TABLE) as fh:  # the published table, not the package's copy
         seed = {r["position"]: r for r in csv.DictReader(x for x in fh if x[0] != "#")}
     for r in rows:

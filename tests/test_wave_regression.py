@@ -172,16 +172,16 @@ def test_plate_force_equals_an_independent_integral_of_the_face_pressures(wave):
 # particle by up to 1e-12 m at t = 0, as another platform's rounding would, and rerunning,
 # three times, changed the crests by up to 8.9e-6 m (0.04 % of H), the crest times by up to
 # 1.2 ms, the plate force's 0.5-s means by up to 5.3 N/m (particle-scale pressure noise,
-# chaotic: its 0.1-s means by 10.5 N/m) and the piston's work by up to 4.7e-6 J/m. The
-# tolerances are five times those. On one machine the run repeats bit for bit (each particle
-# sums its own neighbours in a fixed order), so the record only needs them elsewhere.
+# chaotic: its 0.1-s means by 10.5 N/m), the piston's work by up to 4.7e-6 J/m and the number
+# of steps (9,052) by up to 4. The tolerances are five times those. On one machine the run
+# repeats bit for bit (each particle sums its own neighbours in a fixed order), so the record
+# only needs them elsewhere.
 RECORD_TOLERANCE = {"crest_height": 4.5e-5, "crest_time": 6e-3, "force_z": 27.0,
-                    "piston_work": 2.4e-5}
+                    "piston_work": 2.4e-5, "steps": 20}
 
 
 def test_the_wave_matches_its_stored_record(wave):
     record = json.loads(RECORD.read_text())
-    assert wave["steps"] == record["steps"]
     for key, tol in RECORD_TOLERANCE.items():
         np.testing.assert_allclose(wave[key], record[key], rtol=0, atol=tol, err_msg=key)
     np.testing.assert_allclose(wave["force_time"], record["force_time"], rtol=0, atol=1e-9)
