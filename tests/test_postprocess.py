@@ -119,7 +119,8 @@ def test_cli(outdir, tmp_path, capsys):
     assert (tmp_path / "g.csv").read_text().startswith("time,eta_x0.5,eta_x1\n")
     assert main(["render", str(outdir), "--time", "0.1", "--field", "density",
                  "-o", str(tmp_path / "r.png")]) == 0
-    assert (tmp_path / "r.png").stat().st_size > 0
+    rgb = iio.imread(tmp_path / "r.png")[..., :3].reshape(-1, 3)
+    assert (rgb != rgb[0]).any(axis=1).mean() > 0.05  # not a blank image
     for cmd in (["gauges", str(tmp_path / "none"), "--x", "0.5"],
                 ["render", str(tmp_path / "none")], ["render", str(tmp_path)]):
         assert main(cmd) == 2

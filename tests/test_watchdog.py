@@ -1,9 +1,11 @@
 """A run that goes bad stops with a clear message and leaves its last good state."""
 
+import h5py
+import numpy as np
 import pytest
 
 from sphwave.callbacks import InstabilityError
-from sphwave.io.vtu import read_vtu
+from sphwave.io.vtu import read_pvd, read_vtu
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 
@@ -22,8 +24,15 @@ def test_absurd_time_step_is_caught(tmp_path):
     assert "last_good_state.vtu" in msg
     snap = read_vtu(tmp_path / "last_good_state.vtu")
     assert snap.time < sim.t and snap.pos.shape[0] == sim.solver.particles.n
-    # nothing already written is lost: the series and the PVD are complete files
-    assert (tmp_path / "timeseries.h5").exists() and (tmp_path / "particles.pvd").exists()
+    # nothing already written is lost: the series and every snapshot the PVD lists open in
+    # their readers and reach the last output time before the stop
+    with h5py.File(tmp_path / "timeseries.h5") as h5:
+        t = h5["diagnostics/time"][:]
+    assert len(t) > 1 and t[-1] <= sim.t
+    entries = read_pvd(tmp_path / "particles.pvd")
+    assert [read_vtu(path).time for _, path in entries] == pytest.approx(
+        0.5 * np.arange(len(entries)), abs=1e-9)
+    assert entries[-1][0] <= sim.t < entries[-1][0] + 0.5
 
 
 def test_cli_reports_instability(tmp_path, capsys, monkeypatch):
