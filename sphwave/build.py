@@ -83,6 +83,6 @@ def build_solver(scene: Scene) -> Solver:
     if wm is not None and wm.kind == "goring_piston":
         piston = GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
     elif wm is not None and wm.kind == "impulsive":
-        piston = ImpulsivePiston(wm.speed, wm.duration, d.depth)
+        piston = ImpulsivePiston(wm.speed, wm.duration)
     return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, fl.gravity,
                   effects, scene.time.cfl, piston, scene.time.density_update)

@@ -187,7 +187,7 @@ class Watchdog:
 
         t, step, p, press = self.last_good
         path = Path(self.directory) / "last_good_state.vtu"
-        write_vtu(path, p.pos, p.vel, press, p.rho, p.mass, p.kind,
+        write_vtu(path, p.pos, p.vel, press, p.rho, p.mass, p.kind, p.pid,
                   {"time": t, "step": float(step), "smoothing_length": s.kernel.h,
                    "kernel": float(s.kernel.kind), "dp": s.flume.dp, "depth": s.flume.depth})
         return str(path)

@@ -27,10 +27,6 @@ class Kernel(NamedTuple):
     h: float
     alpha: float  # alpha_D, normalisation in 2D
 
-    @property
-    def support(self) -> float:
-        return 2.0 * self.h
-
 
 def make_kernel(name: str, h: float) -> Kernel:
     """The kernel `name` ("cubic" or "wendland") with smoothing length h (2D)."""

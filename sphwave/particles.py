@@ -11,8 +11,6 @@ FIXED = 1  # bed and walls
 MOVING = 2  # piston
 PLATE_TOP = 3  # plate boundary particles seen only by the fluid above the plate
 PLATE_BOTTOM = 4  # ... and only by the fluid below it
-KIND_NAMES = {FLUID: "fluid", FIXED: "fixed boundary", MOVING: "moving boundary",
-              PLATE_TOP: "plate (upper side)", PLATE_BOTTOM: "plate (lower side)"}
 
 
 @dataclass

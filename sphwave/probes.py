@@ -123,11 +123,6 @@ class Interpolator:
         return _surface(float(x), floor, top, self.xs, self.zs, self.vol, self.kernel,
                         self.plate, 1e-4 * self.kernel.h)
 
-    def kernel_sum(self, x: float, z: float) -> float:
-        s, _ = _sums(float(x), float(z), self.xs, self.zs, self.vol, self.vol, self.kernel,
-                     self.plate)
-        return s
-
     def field(self, values: np.ndarray, x, z) -> np.ndarray | float:
         """Interpolated (first-order MLS) value of a per-particle field (an array over all
         particles, as passed to the constructor) at the points (x, z); NaN where no fluid is

@@ -78,7 +78,6 @@ class ImpulsivePiston:
 
     speed: float  # m/s
     duration: float  # s
-    depth: float = 0.0
 
     @property
     def stroke(self) -> float:
@@ -89,9 +88,3 @@ class ImpulsivePiston:
 
     def velocity(self, t: float) -> float:
         return self.speed if 0.0 <= t < self.duration else 0.0
-
-    def surface(self, t: float) -> float:
-        """Elevation at the paddle by long-wave theory, eta = h u / (c - u), c = sqrt(g h)."""
-        u = self.velocity(t)
-        c = math.sqrt(9.81 * self.depth) if self.depth > 0 else math.inf
-        return self.depth * u / (c - u) if u < c else float("nan")

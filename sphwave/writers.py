@@ -29,7 +29,7 @@ class VTUSeries:
         s = sim.solver
         p = s.particles
         name = f"{self.prefix}_{len(self.entries):06d}.vtu"
-        write_vtu(self.directory / name, p.pos, p.vel, s.press, p.rho, p.mass, p.kind,
+        write_vtu(self.directory / name, p.pos, p.vel, s.press, p.rho, p.mass, p.kind, p.pid,
                   snapshot_field_data(sim))
         self.entries.append((s.t, name))
         write_pvd(self.directory / f"{self.prefix}.pvd", self.entries)

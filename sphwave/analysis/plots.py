@@ -13,9 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from sphwave.analysis.metrics import crest  # noqa: E402
 from sphwave.analysis.solitary import (  # noqa: E402
     first_order,
-    first_order_celerity,
     grimshaw,
-    grimshaw_celerity,
 )
 
 
@@ -24,7 +22,7 @@ def plot_gauges_vs_theory(outdir: Path, metrics: dict, path: Path) -> Path:
     with h5py.File(Path(outdir) / "timeseries.h5") as f:
         x, t, eta = f["gauges/x"][:], f["gauges/time"][:], f["gauges/eta"][:]
     height, depth = metrics["H"], metrics["h"]
-    c1, c3 = first_order_celerity(height, depth), grimshaw_celerity(height, depth)
+    c1, c3 = metrics["celerity_first_order"], metrics["celerity_grimshaw"]  # the scene's g
     fig, axes = plt.subplots(len(x), 1, figsize=(8, 2.4 * len(x)), sharex=True, squeeze=False)
     for j, ax in enumerate(axes[:, 0]):
         cr = crest(t, eta[:, j])

@@ -1,7 +1,8 @@
 """VTU particle files through meshio, and the PVD collection that ParaView opens as a series.
 
-Point data: velocity (3 components, y = 0), pressure, density, mass, kind; field data: time,
-smoothing_length, kernel id, dp. Points are (x, 0, z).
+Point data: velocity (3 components, y = 0), pressure, density, mass, kind and id (the
+particle's own number, the same in every snapshot, so that a particle can be followed
+through a series); field data: time, smoothing_length, kernel id, dp. Points are (x, 0, z).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from sphwave.io.atomic import atomic_path
 
 
 def write_vtu(path: str | Path, pos: np.ndarray, vel: np.ndarray, pressure: np.ndarray,
-              rho: np.ndarray, mass: np.ndarray, kind: np.ndarray,
+              rho: np.ndarray, mass: np.ndarray, kind: np.ndarray, pid: np.ndarray,
               field_data: dict[str, float]) -> None:
     n = pos.shape[0]
     points = np.column_stack([pos[:, 0], np.zeros(n), pos[:, 1]])
@@ -27,7 +28,7 @@ def write_vtu(path: str | Path, pos: np.ndarray, vel: np.ndarray, pressure: np.n
         [("vertex", np.arange(n, dtype=np.int64).reshape(-1, 1))],
         point_data={"velocity": velocity, "pressure": pressure.astype(np.float64),
                     "density": rho.astype(np.float64), "mass": mass.astype(np.float64),
-                    "kind": kind.astype(np.int32)},
+                    "kind": kind.astype(np.int32), "id": pid.astype(np.int64)},
     )
     with atomic_path(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu", binary=True)
@@ -56,6 +57,7 @@ class Snapshot:
     rho: np.ndarray
     mass: np.ndarray
     kind: np.ndarray
+    pid: np.ndarray | None  # None in files written before the ids were
     field_data: dict[str, float]
 
 
@@ -65,7 +67,8 @@ def read_vtu(path: str | Path) -> Snapshot:
     fd = {k: float(np.ravel(v)[0]) for k, v in mesh.field_data.items()}
     return Snapshot(fd.get("time", float("nan")), mesh.points[:, [0, 2]].copy(),
                     pd["velocity"][:, [0, 2]].copy(), pd["pressure"].copy(),
-                    pd["density"].copy(), pd["mass"].copy(), pd["kind"].astype(np.int8), fd)
+                    pd["density"].copy(), pd["mass"].copy(), pd["kind"].astype(np.int8),
+                    pd["id"].astype(np.int64) if "id" in pd else None, fd)
 
 
 def write_pvd(path: str | Path, entries: list[tuple[float, str]]) -> None:
