@@ -37,12 +37,13 @@ class GaugeSampler:
 
 
 class Diagnostics:
-    """Mass, energies, dt, max speed, density range and escaped particles -> /diagnostics."""
+    """Mass, energies, dt, max speed, density range, escaped particles and the deepest
+    penetration of the fluid into a solid (Flume.penetration) -> /diagnostics."""
 
     UNITS = {"time": "s", "dt": "s", "mass": "kg/m", "kinetic_energy": "J/m",
              "potential_energy": "J/m", "elastic_energy": "J/m", "wall_elastic_energy": "J/m",
              "max_speed": "m/s", "rho_min": "kg/m^3",
-             "rho_max": "kg/m^3", "outside": "1"}
+             "rho_max": "kg/m^3", "outside": "1", "max_penetration": "m"}
 
     def __init__(self, series: TimeSeriesFile, schedule) -> None:
         self.series = series
@@ -63,6 +64,9 @@ class Diagnostics:
             "wall_elastic_energy": (p.mass[~f] * s.eos.elastic_energy(p.rho[~f])).sum(),
             "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
             "outside": float(s.flume.outside(p.pos[f], s.piston_x()).sum()),
+            # the deepest fluid centre behind any solid surface: a slow leak shows here long
+            # before the watchdog's test (past the first layer of boundary particles) trips
+            "max_penetration": float(s.flume.penetration(p.pos[f], s.piston_x()).max()),
         }
         self.series.append("diagnostics", row, self.UNITS)
 

@@ -52,6 +52,22 @@ class Flume:
         x, z = pos[:, 0], pos[:, 1]
         return (x >= x0) & (x <= x1) & (z > bottom + half) & (z < top - half)
 
+    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        """How far each point lies behind the solids' surfaces (m; 0 in the fluid's space):
+        below the bed (z = 0), behind the piston's face (x = piston_x) or the end wall's
+        (x = length), or inside the plate's box (its effective faces, and its end faces
+        dp/2 beyond its first and last columns), where the depth is the distance to the
+        nearest face. The deepest of these for each point."""
+        x, z = pos[:, 0], pos[:, 1]
+        depth = np.maximum.reduce([-z, piston_x - x, x - self.length, np.zeros(len(pos))])
+        if self.plate_box is not None:
+            half = 0.5 * self.dp
+            x0, x1, _, _ = self.plate_box
+            bottom, top = self.plate_faces
+            inner = np.minimum.reduce([x - (x0 - half), x1 + half - x, z - bottom, top - z])
+            depth = np.maximum(depth, inner)
+        return depth
+
     def outside(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         """Mask of points beyond the first layer of a wall: out of the tank."""
         half = 0.5 * self.dp

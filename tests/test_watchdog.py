@@ -4,6 +4,7 @@ import h5py
 import numpy as np
 import pytest
 
+from sphwave.build import build_geometry
 from sphwave.callbacks import InstabilityError
 from sphwave.io.vtu import read_pvd, read_vtu
 from sphwave.run import make_simulation
@@ -46,3 +47,34 @@ def test_cli_reports_instability(tmp_path, capsys, monkeypatch):
                     'height = 0.03\n[time]\nend = 5.0\n')
     assert cli.main(["run", str(case), "-o", str(tmp_path / "o"), "-q"]) == 3
     assert "run stopped" in capsys.readouterr().err
+
+
+def test_penetration_is_the_depth_behind_the_nearest_solid_surface():
+    """Points placed by hand: behind the bed, the piston's face, the end wall, and inside the
+    plate near each kind of its faces; fluid-side points read 0."""
+    scene = scene_from_dict({"domain": {"length": 2.0}, "resolution": {"dp": 0.02},
+                             "plate": {"position": "B", "start": 1.0, "length": 0.4}})
+    flume = build_geometry(scene)[1]
+    bottom, top = flume.plate_faces
+    x0, x1 = flume.plate_box[:2]
+    end = x1 + 0.01  # the plate's end face, dp/2 beyond its last column
+    points = {(0.5, -0.02 / 3): 0.02 / 3, (0.1 - 0.004, 0.1): 0.004, (2.003, 0.1): 0.003,
+              (1.2, top - 0.003): 0.003, (1.2, bottom + 0.002): 0.002,
+              (end - 0.001, 0.5 * (top + bottom)): 0.001, (0.5, 0.01): 0.0,
+              (1.2, top + 0.01): 0.0, (end + 0.001, bottom): 0.0}
+    depth = flume.penetration(np.array(list(points)), piston_x=0.1)
+    np.testing.assert_allclose(depth, list(points.values()), rtol=0, atol=1e-15)
+
+
+def test_diagnostics_record_the_deepest_penetration(tmp_path):
+    scene = scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.04},
+                             "time": {"end": 0.02}, "output": {"vtu": False}})
+    sim = make_simulation(scene, tmp_path, progress=False)
+    p = sim.solver.particles
+    lowest = np.flatnonzero(p.kind == 0)[np.argmin(p.pos[p.kind == 0, 1])]
+    p.pos[lowest, 1] = -0.04 / 3  # a third of a spacing below the bed
+    sim.run()
+    with h5py.File(tmp_path / "timeseries.h5") as h5:
+        depth = h5["diagnostics/max_penetration"]
+        assert depth.attrs["units"] == "m"
+        assert depth[0] == pytest.approx(0.04 / 3, abs=1e-15)
