@@ -155,7 +155,7 @@ class Resolution:
 
     coefh defaults to 2.0, not the 1.3 common in DualSPHysics: with 1.3 (about 21
     neighbours) the solitary wave loses 20-25 % of its height within 20 depths and still
-    water carries currents of ~5 % sqrt(g h); see "Smoothing length" in README.md."""
+    water carries currents of ~5 % sqrt(g h); see "Smoothing length" in docs/method.md."""
 
     dp: float = _float(0.02, "> 0")
     coefh: float = _float(2.0, ">= 0.5", "<= 3")
@@ -191,11 +191,12 @@ class Physics:
     # only computed when the scene has a thin plate
     plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
     # the same force from the bed, the end wall and the piston: for impulsive and steep
-    # pistons, where the dynamic boundary lets fluid in (README, Hard cases)
+    # pistons, where the dynamic boundary lets fluid in (docs/validation.md, Hard cases)
     wall_repulsion: str = _choice("none", "none", "lennard_jones")
     # wall particles' density: "dbc" by continuity only (the seed; Crespo et al. 2007), "mdbc"
     # also reset every filter_every steps from the fluid at a mirrored ghost node (English et
-    # al. 2021; physics/boundary.py). mdbc by default: the seed's drifts (README, Plate).
+    # al. 2021; physics/boundary.py). mdbc by default: the seed's drifts
+    # (docs/validation.md, The plate).
     boundary: str = _choice("mdbc", "dbc", "mdbc")
 
 
@@ -208,7 +209,7 @@ class Time:
     cfl: float = _float(0.2, "> 0", "<= 1")
     dt_min: float = _float(1e-8, "> 0")
     # "verlet": density stepped like a position; "midpoint": the seed's Eq. 12, which lets
-    # sound waves grow in still water (integrate.py; README, Still water)
+    # sound waves grow in still water (integrate.py; docs/validation.md, Still water)
     density_update: str = _choice("verlet", "verlet", "midpoint")
     settle: float = _float(0.0, ">= 0")
 

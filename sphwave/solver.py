@@ -76,7 +76,7 @@ class Solver:
         if self.piston is not None:
             # The piston and the bed within one kernel support of its stroke keep the dynamic
             # boundary (no ghost node): with ghost resets there, fluid leaked into the bed at
-            # the foot of the decelerating piston (measured, README).
+            # the foot of the decelerating piston (measured, docs/method.md).
             reach = self.piston.stroke + 2.0 * self.kernel.h
             p.mirror[self._moving | ((p.kind == FIXED) & (p.pos[:, 0] < reach))] = 0.0
         self.move_boundaries(self.t)

@@ -3,7 +3,7 @@ from boundary particles that keeps fluid out of a solid where the dynamic bounda
 cannot.
 
 A dynamic boundary repels by the pressure its particles build up as fluid compresses them.
-Two places where that is too weak or too slow (measured, README):
+Two places where that is too weak or too slow (measured, docs/method.md):
   - the end of a thin plate one or two particles thick, with too few particles to build it
     (`physics.plate_repulsion`, on by default);
   - a piston that starts or stops impulsively and the bed at its foot: the water hammer
