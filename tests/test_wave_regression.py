@@ -60,9 +60,10 @@ class Snapshot:
             self.state = (sim.t, sim.solver.particles.copy(), sim.solver.press.copy())
 
 
-def run_wave(outdir: Path, perturb: float = 0.0, seed: int = 0) -> dict:
-    """Run SCENE into outdir and return what the record holds (and the snapshot). `perturb`
-    moves every fluid particle by up to that many metres first (the round-off study)."""
+def run_wave(outdir: Path, perturb: float = 0.0, seed: int = 0) -> tuple[dict, object, tuple]:
+    """Run SCENE into outdir; return what the record holds, the Simulation and the snapshot
+    (t, particles, pressure) at SNAPSHOT_T. `perturb` moves every fluid particle by up to
+    that many metres first (the round-off study)."""
     sim = make_simulation(scene_from_dict(SCENE), outdir, progress=False)
     if perturb:
         p = sim.solver.particles
@@ -84,17 +85,17 @@ def run_wave(outdir: Path, perturb: float = 0.0, seed: int = 0) -> dict:
         "celerity": metrics["celerity"],
         "force_time": force_t.tolist(), "force_z": force.tolist(),
         "piston_work": work, "steps": sim.steps,
-        "_snapshot": snap.state, "_sim": sim,
-    }
-
-
-def public(result: dict) -> dict:
-    return {k: v for k, v in result.items() if not k.startswith("_")}
+    }, sim, snap.state
 
 
 @pytest.fixture(scope="module")
-def wave(tmp_path_factory):
+def run(tmp_path_factory):
     return run_wave(tmp_path_factory.mktemp("wave"))
+
+
+@pytest.fixture(scope="module")
+def wave(run):
+    return run[0]
 
 
 def test_crests_are_within_a_few_percent_of_h(wave):
@@ -149,12 +150,11 @@ def face_pressure(pos, press, vol, kern, xs, z_face, zm, x0, x1):
     return out
 
 
-def test_plate_force_equals_an_independent_integral_of_the_face_pressures(wave):
+def test_plate_force_equals_an_independent_integral_of_the_face_pressures(run):
     """The in-run /plate/force_z at the snapshot against F_z = sum (p_below - p_above) dp over
     the plate's columns, with the face pressures recomputed in NumPy from the same
     particles: the same interpolation by another hand, so to round-off (1e-9)."""
-    t, p, press = wave["_snapshot"]
-    sim = wave["_sim"]
+    _, sim, (t, p, press) = run
     probes = sim.callbacks["plate"]
     times = probes.series.column("plate", "time")
     recorded = probes.series.column("plate", "force_z")[np.argmin(np.abs(times - t))]
@@ -193,10 +193,10 @@ def round_off_spread(runs: int = 3, perturb: float = 1e-12) -> dict:
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        base = run_wave(Path(tmp) / "base")
+        base = run_wave(Path(tmp) / "base")[0]
         spread = dict.fromkeys(RECORD_TOLERANCE, 0.0)
         for seed in range(runs):
-            other = run_wave(Path(tmp) / f"p{seed}", perturb, seed)
+            other = run_wave(Path(tmp) / f"p{seed}", perturb, seed)[0]
             for key in spread:
                 diff = np.max(np.abs(np.subtract(other[key], base[key])))
                 spread[key] = max(spread[key], float(diff))
@@ -209,7 +209,7 @@ def write_record() -> None:
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        result = public(run_wave(Path(tmp)))
+        result = run_wave(Path(tmp))[0]
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, cwd=RECORD.parent).stdout.strip()
     result["about"] = {"scene": SCENE, "written": datetime.date.today().isoformat(),
