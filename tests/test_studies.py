@@ -113,17 +113,24 @@ def test_plate_study_cli(tmp_path, capsys):
                  "-o", str(out), "-q", "resolution.dp=0.025"]) == 0
     rows = json.loads((out / "study.json").read_text())
     assert [r["position"] for r in rows] == ["B", "D"]
-    if not SHARED_SEED_TABLE.is_file():
-        pytest.skip(f"{SHARED_SEED_TABLE}: the project's shared data is not beside this checkout")
-    with open(SHARED_SEED_TABLE) as fh:  # the published table, not the package's copy
-        seed = {r["position"]: r for r in csv.DictReader(x for x in fh if x[0] != "#")}
     for r in rows:
         assert r["status"] == "ok"
-        assert r["seed_max_H_over_h_gauge_I"] == float(seed[r["position"]]
-                                                       ["max_H_over_h_gauge_I"])
         for j, name in enumerate(("I", "II", "III")):
             lo, hi = crest_bounds(out / r["position"] / "timeseries.h5", j)
             assert lo / 0.2 <= r[f"max_H_over_h_gauge_{name}"] <= hi / 0.2
     for name in ("eta_gauge_II.png", "force_z.png"):
         assert_image(out / name)
     assert "| position |" in capsys.readouterr().out
+
+
+def test_the_packaged_seed_table_is_the_published_one():
+    """The study prints the seed's Tables 2 and 5 from the package's copy; it must hold the
+    numbers of the project's shared data (where a checkout has it beside it)."""
+    from sphwave.study import read_seed_table
+
+    if not SHARED_SEED_TABLE.is_file():
+        pytest.skip(f"{SHARED_SEED_TABLE}: the project's shared data is not beside this checkout")
+    with open(SHARED_SEED_TABLE) as fh:
+        published = {r["position"]: {k: float(v) for k, v in r.items() if k != "position"}
+                     for r in csv.DictReader(x for x in fh if x[0] != "#")}
+    assert read_seed_table() == published
