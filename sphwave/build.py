@@ -1,21 +1,25 @@
-"""From a validated Scene to a ready Solver: geometry, kernel, EOS and the named effects."""
+"""From a validated Scene to a ready Solver: geometry, kernel, EOS, the scheme of named
+effects and the solids' rules."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
-from sphwave.particles import FIXED, MOVING, PLATE_BOTTOM, PLATE_TOP, Particles
+from sphwave.particles import Particles, kind_mask
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
-from sphwave.physics.repulsion import LennardJonesRepulsion, kind_mask
+from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.scene import Physics, Scene
-from sphwave.solver import Effects, Solver
+from sphwave.scene import Scene
+from sphwave.scheme import DensityFloor, Scheme, Solids
+from sphwave.solver import Solver
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
 
@@ -24,8 +28,9 @@ def sound_speed(scene: Scene) -> float:
     return scene.fluid.coefsound * math.sqrt(scene.fluid.gravity * scene.domain.depth)
 
 
-def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
-    """Only the effects the scene names are built; the others stay None."""
+def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
+    """Only the effects the scene names are built; the others stay None (the solids'
+    repulsion is added by `build_solver`, which knows the solids)."""
     ph = scene.physics
     visc = ph.viscosity
     laminar = LaminarViscosity(scene.fluid.nu) if "laminar" in visc else None
@@ -40,7 +45,18 @@ def effects_from_scene(scene: Scene, h: float, c0: float) -> Effects:
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
     dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
     walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every) if ph.boundary == "mdbc" else None
-    return Effects(laminar, artificial, diffusion, xsph, dfilter, walls=walls)
+    return Scheme(scene.fluid.gravity, laminar, artificial, diffusion, xsph,
+                  density_filter=dfilter, walls=walls)
+
+
+def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:
+    """The wavemaker's prescribed motion (None: the piston stands still)."""
+    wm, d, fl = scene.wavemaker, scene.domain, scene.fluid
+    if wm is not None and wm.kind == "goring_piston":
+        return GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
+    if wm is not None and wm.kind == "impulsive":
+        return ImpulsivePiston(wm.speed, wm.duration)
+    return None
 
 
 def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:
@@ -52,37 +68,41 @@ def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:
         pl = scene.plate
         plate = (pl.start, pl.length, pl.z_bottom(d.depth), pl.z_top(d.depth))
     column = scene.column.width if scene.column is not None else None
+    profile = np.array(scene.bed.profile) if scene.bed is not None else None
     particles, flume = build_flume(d.length, d.height, d.depth, res.dp, res.coefh, eos,
-                                   fl.gravity, plate, column)
+                                   fl.gravity, plate, column, profile, piston_motion(scene))
     return particles, flume, eos
 
 
-def repelling_kinds(physics: Physics, has_plate: bool) -> int:
-    """Bit mask of the boundary kinds with the Lennard-Jones force (physics/repulsion.py);
-    0 for none, and then it is not computed."""
-    kinds = []
-    if has_plate and physics.plate_repulsion == "lennard_jones":
-        kinds += [PLATE_TOP, PLATE_BOTTOM]
-    if physics.wall_repulsion == "lennard_jones":
-        kinds += [FIXED, MOVING]
-    return kind_mask(*kinds)
+def solids_of(flume: Flume, rho0: float) -> Solids:
+    """The solids' rules as the compiled loops read them (scheme.py); a kind owned by two
+    boundaries must have the same rules in both."""
+    rules: dict[int, tuple[bool, bool]] = {}
+    for b in flume.boundaries:
+        for k in b.kinds:
+            if rules.setdefault(k, (b.clamped, b.ghosted)) != (b.clamped, b.ghosted):
+                raise ValueError(f"particle kind {k}: boundaries disagree on its rules")
+    clamped = kind_mask(*(k for k, (c, _) in rules.items() if c))
+    ghosted = kind_mask(*(k for k, (_, g) in rules.items() if g))
+    plate = flume.plate.visibility if flume.plate is not None else None
+    return Solids(plate, DensityFloor(rho0, clamped), ghosted)
+
+
+def repulsion_of(scene: Scene, flume: Flume) -> LennardJonesRepulsion | None:
+    """Monaghan's force from the boundaries whose `repulsion_key` the scene sets to
+    "lennard_jones" (physics/repulsion.py); None for none, and then it is not computed."""
+    kinds = [k for b in flume.boundaries
+             if getattr(scene.physics, b.repulsion_key) == "lennard_jones" for k in b.kinds]
+    if not kinds:
+        return None
+    strength = 5.0 * scene.fluid.gravity * scene.domain.depth
+    return LennardJonesRepulsion(scene.resolution.dp, strength, kind_mask(*kinds))
 
 
 def build_solver(scene: Scene) -> Solver:
-    d, res, fl = scene.domain, scene.resolution, scene.fluid
+    res, fl = scene.resolution, scene.fluid
     h = res.coefh * res.dp
     particles, flume, eos = build_geometry(scene)
-    c0 = eos.c0
-    effects = effects_from_scene(scene, h, c0)._replace(plate=flume.plate)
-    kinds = repelling_kinds(scene.physics, flume.plate is not None)
-    if kinds:
-        strength = 5.0 * fl.gravity * d.depth
-        effects = effects._replace(repulsion=LennardJonesRepulsion(res.dp, strength, kinds))
-    piston = None
-    wm = scene.wavemaker
-    if wm is not None and wm.kind == "goring_piston":
-        piston = GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
-    elif wm is not None and wm.kind == "impulsive":
-        piston = ImpulsivePiston(wm.speed, wm.duration)
-    return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, fl.gravity,
-                  effects, scene.time.cfl, piston, scene.time.density_update)
+    scheme = scheme_from_scene(scene, h, eos.c0)._replace(repulsion=repulsion_of(scene, flume))
+    return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, scheme,
+                  solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update)

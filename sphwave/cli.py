@@ -52,7 +52,7 @@ def _gauges(args: argparse.Namespace) -> int:
     if path.suffix.lower() not in (".csv", ".h5", ".hdf5"):
         raise SceneError(f"-o {path}: the gauge file must end in .csv or .h5")
     points = list(zip(args.point[::2], args.point[1::2], strict=True)) if args.point else []
-    result = extract_gauges(args.outdir, args.x, points)
+    result = extract_gauges(args.outdir, args.x, points, plate=args.plate)
     write_gauges(result, path)
     t = result["time"]
     print(f"sphwave: {len(t)} snapshots (t = {t[0]:g} to {t[-1]:g} s), {len(args.x)} gauges, "
@@ -104,7 +104,7 @@ def _study(args: argparse.Namespace) -> int:
     scene = load_scene(args.case, overrides)
     if args.which == "accuracy":
         return _accuracy(args, scene)
-    from sphwave.study import plate_positions
+    from sphwave.studies.plate_positions import plate_positions
 
     if scene.plate is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the study needs a [plate] and a [wavemaker] table")
@@ -116,7 +116,7 @@ def _study(args: argparse.Namespace) -> int:
 
 
 def _accuracy(args: argparse.Namespace, scene) -> int:
-    from sphwave.analysis.accuracy import accuracy_ladder
+    from sphwave.studies.accuracy import accuracy_ladder
 
     if scene.gauges is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the accuracy study needs [gauges] and a [wavemaker]")
@@ -152,6 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
     gauges.add_argument("--x", type=float, nargs="+", required=True, help="gauge positions (m)")
     gauges.add_argument("--point", type=float, nargs="+", metavar="X Z", default=[],
                         help="probe points as x z pairs (m): pressure and velocity")
+    gauges.add_argument("--plate", action="store_true",
+                        help="also the plate's vertical force and the pressures above and "
+                             "below its middle (as the run's /plate)")
     gauges.add_argument("-o", "--output", help="CSV or .h5 file (default OUTDIR/gauges_post.csv)")
     gauges.set_defaults(func=_gauges)
 

@@ -9,33 +9,54 @@ Fluid a, neighbour b (fluid or boundary):
                 (+ the Lennard-Jones force from the boundary kinds that have it)
 Boundary a (dynamic boundary particles, Crespo et al. 2007): only drho_a/dt, from fluid b
 (with ModifiedDBC most wall densities are then reset from their ghost nodes: solver.py).
-Each effect argument is a NamedTuple or None; None prunes its branch at compile time.
+The effects come in one `Scheme` and the boundaries' rules in one `Solids` (scheme.py); each
+pair term lives in its effect's module and returns its accumulator untouched when the effect
+is None, so an effect the scene does not name is compiled out (jit.py).
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit, prange
 
-from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
-from sphwave.neighbors import row_range
+from sphwave.jit import FASTMATH
+from sphwave.kernels import Kernel, kernel_dwdr_over_r
+from sphwave.neighbors import Neighbours, row_range
 from sphwave.particles import FLUID
 from sphwave.physics.diffusion import molteni_colagrossi_term
 from sphwave.physics.plate import visible
-from sphwave.physics.repulsion import repels, repulsion_factor
-from sphwave.physics.viscosity import artificial_factor, laminar_factor
-from sphwave.physics.xsph import xsph_factor
+from sphwave.physics.repulsion import repulsion_term
+from sphwave.physics.viscosity import artificial_term, laminar_term
+from sphwave.physics.xsph import xsph_term
+from sphwave.scheme import Scheme, Solids
 
-# fastmath without the no-NaN/no-Inf flags, so that the watchdog still sees NaNs.
-FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
+
+class Rates(NamedTuple):
+    """The loop's outputs: acc (n, 2), drho (n), xsph (n, 2) and visc_rate (n), the largest
+    |h v_ab . r_ab / (r^2 + eta^2)| of each particle, for the time-step rule."""
+
+    acc: np.ndarray
+    drho: np.ndarray
+    xsph: np.ndarray
+    visc_rate: np.ndarray
+
+
+def compute_rates(pos, vel, rho, press, mass, kind, nbrs: Neighbours, kern: Kernel,
+                  scheme: Scheme, solids: Solids, out: Rates) -> None:
+    """Fill `out` with the rates of every particle (see the module docstring). The compiled
+    loop takes the scheme's and the solids' members one by one: a Numba `prange` loop cannot
+    take a tuple of tuples (jit.py)."""
+    _pair_loop(pos, vel, rho, press, mass, kind, *nbrs, kern, scheme.gravity, scheme.laminar,
+               scheme.artificial, scheme.diffusion, scheme.xsph, scheme.repulsion, solids.plate,
+               *out)
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH)
-def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
-                  gravity, laminar, artificial, diffusion, xsph, plate, repulsion,
-                  acc, drho, xsph_vel, visc_rate):
-    """Fill acc (n,2), drho (n), xsph_vel (n,2) and visc_rate (n): the largest
-    |h v_ab . r_ab / (r^2 + eta^2)| of each particle, for the time-step rule."""
+def _pair_loop(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
+               gravity, laminar, artificial, diffusion, xsph, repulsion, plate, acc, drho,
+               xsph_vel, visc_rate):
     n = pos.shape[0]
     h = kern.h
     supp2 = 4.0 * h * h
@@ -67,12 +88,11 @@ def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, ke
                 r2 = dx * dx + dz * dz
                 if r2 >= supp2:
                     continue
-                if plate is not None:
-                    if fluid_a:
-                        if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
-                            continue
-                    elif not visible(plate, pos[b, 0], pos[b, 1], xa, za, kind[a]):
+                if fluid_a:
+                    if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
                         continue
+                elif not visible(plate, pos[b, 0], pos[b, 1], xa, za, kind[a]):
+                    continue
                 r = np.sqrt(r2)
                 f = kernel_dwdr_over_r(kern, r)
                 gx = f * dx
@@ -90,26 +110,16 @@ def compute_rates(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, ke
                 if vr > vmax:
                     vmax = vr
                 pf = -mb * (pa_r2 + press[b] / (rho_b * rho_b))
-                if artificial is not None:
-                    pf += artificial_factor(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
+                pf += artificial_term(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
                 ax += pf * gx
                 az += pf * gz
-                if repulsion is not None and repels(repulsion, kind[b]):
-                    rf = repulsion_factor(repulsion, r2)
-                    ax += rf * dx
-                    az += rf * dz
-                if laminar is not None:
-                    lf = laminar_factor(laminar, mb, rho_a, rho_b, dx * gx + dz * gz, r2eta)
-                    ax += lf * du
-                    az += lf * dw
+                ax, az = repulsion_term(repulsion, ax, az, kind[b], r2, dx, dz)
+                ax, az = laminar_term(laminar, ax, az, mb, rho_a, rho_b,
+                                      dx * gx + dz * gz, r2eta, du, dw)
                 if fluid_b:
-                    if diffusion is not None:
-                        dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, mb / rho_b,
-                                                      dx * gx + dz * gz, r2eta)
-                    if xsph is not None:
-                        xf = xsph_factor(xsph, mb, rho_a, rho_b, kernel_w(kern, r))
-                        xu -= xf * du
-                        xw -= xf * dw
+                    dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, mb / rho_b,
+                                                  dx * gx + dz * gz, r2eta)
+                    xu, xw = xsph_term(xsph, xu, xw, mb, rho_a, rho_b, kern, r, du, dw)
         drho[a] = dr
         visc_rate[a] = vmax
         if fluid_a:

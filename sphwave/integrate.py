@@ -24,9 +24,9 @@ by the midpoint rule, dt xsph^{n+1/2}: both second order. Closing the step as se
 reads with Eq. 13's velocity, r^{n+1/2} + dt/2 (v^{n+1} + xsph^{n+1/2}), would count xsph^n
 for the first half step, an O(dt^2) error a step (first order in dt: docs/notebook.md).
 
-Boundary particles take only the density updates, clamped at rho0 from below so that walls
-never attract the fluid (not the thin plate's particles, whose ghosts must carry the
-extrapolated pressure: see geometry.py).
+Boundary particles take only the density updates; those of a clamped kind (`DensityFloor`:
+the walls, not the thin plate, whose ghosts must carry the extrapolated pressure:
+boundaries/plate.py) never fall below rho0, so that walls never attract the fluid.
 
 Time step (Monaghan & Kos 1999): dt = cfl * min(min_a sqrt(h/|a_a|), min_a h/(c0 + s_a)),
 s_a = max_b |h v_ab . r_ab / (r_ab^2 + eta^2)|.
@@ -37,25 +37,27 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from sphwave.particles import FLUID, PLATE_TOP
+from sphwave.particles import FLUID
+from sphwave.scheme import DensityFloor
 
 
 @njit(cache=True, inline="always")
-def _advanced(rho_from, rate, step, kind, rho0):
-    """rho_from + step * rate, clamped at rho0 from below for walls and piston (see above)."""
+def _advanced(rho_from, rate, step, kind, floor):
+    """rho_from + step * rate, clamped at rho0 from below for the clamped kinds (see above)."""
     rho = rho_from + step * rate
-    if kind != FLUID and kind < PLATE_TOP and rho < rho0:
-        return rho0
+    if (floor.clamped >> kind) & 1 == 1 and rho < floor.rho0:
+        return floor.rho0
     return rho
 
 
 @njit(cache=True, parallel=True)
-def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_n):
+def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos_n, vel_n,
+              rho_n):
     """Keep r, v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
         rho_n[i] = rho[i]
-        rho[i] = _advanced(rho[i], drho[i], half, kind[i], rho0)
+        rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
         if kind[i] == FLUID:
             for d in range(2):
                 pos_n[i, d] = pos[i, d]
@@ -65,13 +67,14 @@ def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_
 
 
 @njit(cache=True, parallel=True)
-def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_n, midpoint):
+def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos_n, vel_n,
+              rho_n, midpoint):
     """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2; the
     density too when `midpoint` (the seed's), else it stays at n + 1/2 for `close_density`."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
         if midpoint:
-            rho[i] = _advanced(rho_n[i], drho[i], dt, kind[i], rho0)
+            rho[i] = _advanced(rho_n[i], drho[i], dt, kind[i], floor)
         if kind[i] == FLUID:
             for d in range(2):
                 vel[i, d] = vel_n[i, d] + dt * acc[i, d]
@@ -79,11 +82,11 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, rho0, pos_n, vel_n, rho_
 
 
 @njit(cache=True, parallel=True)
-def close_density(rho, kind, drho, dt, rho0):
+def close_density(rho, kind, drho, dt, floor: DensityFloor):
     """The Verlet density update's second half, rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}."""
     half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        rho[i] = _advanced(rho[i], drho[i], half, kind[i], rho0)
+        rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
 
 
 @njit(cache=True, parallel=True)

@@ -33,6 +33,16 @@ def make_grid(xmin: float, xmax: float, zmin: float, zmax: float, size: float) -
     return CellGrid(float(xmin), float(zmin), float(size), nx, nz)
 
 
+class Neighbours(NamedTuple):
+    """The cell list of sorted particles, as the pair loops read it: each particle's cell,
+    the start of every cell in the sorted arrays (ncells + 1) and the grid's shape."""
+
+    cell: np.ndarray
+    cell_start: np.ndarray
+    nx: int
+    nz: int
+
+
 @njit(cache=True)
 def cell_of_particles(pos: np.ndarray, grid: CellGrid) -> np.ndarray:
     n = pos.shape[0]

@@ -1,4 +1,9 @@
-"""Particle kinds and the particle arrays (structure of arrays)."""
+"""Particle kinds and the particle arrays (structure of arrays).
+
+A kind says how the pair loop treats a particle: fluid, a solid's particle that all fluid
+sees, or one of the thin plate's two sets, each seen from one side only (physics/plate.py).
+What a solid's particles do beyond that (clamped density, ghost nodes, repulsion) is the
+rule of the boundary that owns them (sphwave/boundaries/), never the kind's number."""
 
 from __future__ import annotations
 
@@ -7,8 +12,8 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 FLUID = 0
-FIXED = 1  # bed and walls
-MOVING = 2  # piston
+FIXED = 1  # solids that stand still: the bed, the end wall, a plate on the bed
+MOVING = 2  # the piston
 PLATE_TOP = 3  # plate boundary particles seen only by the fluid above the plate
 PLATE_BOTTOM = 4  # ... and only by the fluid below it
 
@@ -51,14 +56,10 @@ class Particles:
         return out
 
 
-def block(xs: np.ndarray, zs: np.ndarray, kind: int, rho: float | np.ndarray,
-          mass: float) -> Particles:
-    """Particles on the lattice xs x zs (meshgrid), at rest."""
-    x, z = np.meshgrid(xs, zs, indexing="ij")
-    pos = np.column_stack([x.ravel(), z.ravel()]).astype(np.float64)
-    n = pos.shape[0]
-    rho_arr = np.broadcast_to(np.asarray(rho, dtype=np.float64), (n,)).copy() \
-        if np.ndim(rho) == 0 else np.asarray(rho, dtype=np.float64)
-    return Particles(pos=pos, vel=np.zeros_like(pos), rho=rho_arr, mass=np.full(n, mass),
-                     kind=np.full(n, kind, dtype=np.int8), pos0=pos.copy(),
-                     pid=np.arange(n, dtype=np.int64), mirror=np.zeros_like(pos))
+
+def kind_mask(*kinds: int) -> int:
+    """The bit mask of these particle kinds (bit k for kind k)."""
+    mask = 0
+    for k in kinds:
+        mask |= 1 << k
+    return mask

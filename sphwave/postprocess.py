@@ -4,9 +4,9 @@
     g = extract_gauges(out.directory, x=[6, 10, 14], points=[(10.0, 0.05)])
     write_gauges(g, "gauges_post.csv")
 
-The interpolation is the run's own (probes.Interpolator with the run's kernel, thin-plate
-visibility and plate box), so gauges taken from the files match the in-run ones at the same
-times to round-off.
+The probes are the run's own (probes.py, with the run's kernel, solids and cell grid), so
+what is taken from the files matches what the run recorded at the same times: the gauges to
+round-off, the plate's force to 1e-9 (tests/test_postprocess.py).
 """
 
 from __future__ import annotations
@@ -21,16 +21,21 @@ import h5py
 import meshio
 import numpy as np
 
-from sphwave.build import build_geometry
+from sphwave.build import build_geometry, solids_of
 from sphwave.geometry import Flume
 from sphwave.io.vtu import Snapshot, read_pvd, read_vtu
 from sphwave.kernels import Kernel, make_kernel
-from sphwave.probes import Interpolator
+from sphwave.neighbors import CellGrid
+from sphwave.probes import Cloud, field, free_surface, plate_pressures
 from sphwave.scene import Scene, SceneError, load_scene
+from sphwave.scheme import Solids
+from sphwave.solver import flume_grid
 
 UNITS = {"time": "s", "x": "m", "eta": "m", "points": "m", "pressure": "Pa",
-         "velocity_x": "m/s", "velocity_z": "m/s"}
+         "velocity_x": "m/s", "velocity_z": "m/s", "force_z": "N/m", "pressure_above": "Pa",
+         "pressure_below": "Pa"}
 _POINT_COLUMNS = {"pressure": "p", "velocity_x": "u", "velocity_z": "w"}
+_PLATE_COLUMNS = ("force_z", "pressure_above", "pressure_below")
 
 
 @dataclass(frozen=True)
@@ -40,7 +45,9 @@ class Output:
     directory: Path
     scene: Scene
     kernel: Kernel
-    flume: Flume  # plate visibility (flume.plate), plate_box and plate_faces as in the run
+    flume: Flume  # the solids as the run built them
+    solids: Solids
+    grid: CellGrid  # the run's cell grid
     entries: list[tuple[float, Path]]  # (time, VTU path), in time order
 
     @property
@@ -76,30 +83,38 @@ def load_output(outdir: str | Path) -> Output:
     entries = read_pvd(pvd)
     if not entries:
         raise SceneError(f"{pvd}: lists no snapshots")
-    _, flume, _ = build_geometry(scene)
+    particles, flume, _ = build_geometry(scene)
     res = scene.resolution
     kernel = make_kernel(scene.physics.kernel, res.coefh * res.dp)
-    return Output(outdir, scene, kernel, flume, entries)
+    return Output(outdir, scene, kernel, flume, solids_of(flume, scene.fluid.rho0),
+                  flume_grid(particles.pos, flume, kernel.h), entries)
 
 
-def interpolator_for(output: Output, snapshot: Snapshot) -> Interpolator:
-    """The run's interpolator over a snapshot; SceneError if the snapshot was written with
-    another kernel than the scene's (a scene.resolved.toml edited after the run)."""
+def cloud_for(output: Output, snapshot: Snapshot) -> Cloud:
+    """A snapshot sorted into the run's cell grid, for the probes; SceneError if it was
+    written with another kernel than the scene's (a scene.resolved.toml edited after the
+    run)."""
     fd, k = snapshot.field_data, output.kernel
     h, kind = fd.get("smoothing_length", k.h), fd.get("kernel", float(k.kind))
     if not math.isclose(h, k.h, rel_tol=1e-9) or int(kind) != k.kind:
         raise SceneError(f"snapshot at t = {snapshot.time:g} s has kernel {int(kind)}, h = {h:g};"
                          f" the scene gives kernel {k.kind}, h = {k.h:g}")
-    return Interpolator(snapshot.pos, snapshot.rho, snapshot.mass, snapshot.kind, k,
-                        output.flume.plate, output.flume.plate_top())
+    return Cloud.of_arrays(snapshot.pos, snapshot.rho, snapshot.mass, snapshot.kind,
+                           output.grid)
 
 
 def extract_gauges(outdir: str | Path, x: Sequence[float],
-                   points: Sequence[tuple[float, float]] = ()) -> dict[str, np.ndarray]:
+                   points: Sequence[tuple[float, float]] = (),
+                   plate: bool = False) -> dict[str, np.ndarray]:
     """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth;
     with points ((x, z) pairs) also points (n_p, 2) and the interpolated pressure,
-    velocity_x and velocity_z (n_t, n_p). Units in UNITS."""
+    velocity_x and velocity_z (n_t, n_p); with `plate`, the plate's force_z and the
+    pressures above and below it at its middle (n_t,), as the run's /plate records them.
+    Units in UNITS."""
     out = load_output(outdir)
+    fl, kern = out.flume, out.kernel
+    if plate and fl.plate is None:
+        raise SceneError(f"{outdir}: the scene has no [plate] for the plate force")
     xs = np.asarray(x, dtype=np.float64).reshape(-1)
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n_t, n_p = len(out.entries), len(pts)
@@ -107,14 +122,23 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     if n_p:
         result["points"] = pts
         result |= {key: np.empty((n_t, n_p)) for key in _POINT_COLUMNS}
+    if plate:
+        result |= {key: np.empty(n_t) for key in _PLATE_COLUMNS}
+        middle = out.scene.plate.start + 0.5 * out.scene.plate.length
     for i in range(n_t):
         snap = out.snapshot(i)
-        interp = interpolator_for(out, snap)
-        result["eta"][i] = [interp.free_surface(float(xi)) - out.flume.depth for xi in xs]
+        cloud = cloud_for(out, snap)
+        result["eta"][i] = [free_surface(cloud, kern, out.solids.plate, float(xi),
+                                         fl.floor(float(xi))) - fl.depth for xi in xs]
         if n_p:
             for key, values in (("pressure", snap.pressure), ("velocity_x", snap.vel[:, 0]),
                                 ("velocity_z", snap.vel[:, 1])):
-                result[key][i] = interp.field(values, pts[:, 0], pts[:, 1])
+                result[key][i] = field(cloud, kern, out.solids.plate, values, pts[:, 0],
+                                       pts[:, 1])
+        if plate:
+            values = plate_pressures(cloud, kern, fl.plate, snap.pressure, middle)
+            for key, value in zip(_PLATE_COLUMNS, values, strict=True):
+                result[key][i] = value
     return result
 
 
@@ -126,6 +150,10 @@ def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]
         if key in result:
             names += [f"{short}_x{px:g}_z{pz:g}" for px, pz in result["points"]]
             cols.append(result[key])
+    for key in _PLATE_COLUMNS:
+        if key in result:
+            names.append(f"plate_{key}")
+            cols.append(result[key][:, None])
     return names, np.hstack(cols)
 
 

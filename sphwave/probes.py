@@ -1,89 +1,151 @@
-"""Probes by SPH-kernel interpolation over the fluid particles (DESIGN.md, "Probes").
+"""Probes: pure functions of one state (particles sorted into cells, the kernel, the solids)
+that the run's callbacks and the post-processing of VTU files share (DESIGN.md, "Probes").
 
-- Free surface at x: the highest z where the kernel sum sum_b V_b W(r - r_b) equals 1/2
-  (a half-filled kernel); eta = z - h.
+- Free surface at x: the highest z where the kernel sum sum_b V_b W(r - r_b) over the fluid
+  equals 1/2 (a half-filled kernel); eta = z - h.
 - Pressure (or any field) at a point: first-order MLS interpolation (the correction of
   physics/filters.py, with Shepard sum f V W / sum V W as its fallback). Shepard alone is
   biased next to a wall, where the kernel is cut: in hydrostatic water it reads rho g times
   the offset of the kernel's centroid too low (7.7 % at a plate face at h = 1.3 dp); the
   first-order correction reproduces any linear field, so the hydrostatic one exactly.
-The same `Interpolator` works on the solver's arrays during a run and on VTU files after it.
+- Face forces: the pressure interpolated along a solid's face and summed by the midpoint
+  rule (the plate's vertical force, the piston's horizontal force).
+- Energies: the fluid's kinetic and potential energy.
 Fluid behind a thin plate is invisible to a probe point (the solver's own visibility test).
-The fluid is sorted by x once, so each probe only visits the particles within 2h in x.
+A `Cloud` is the state as the probes read it; in a run it is built on the solver's own cell
+list (`Cloud.of_solver`), from a file by sorting the snapshot into the run's grid
+(`Cloud.of_arrays`): the same arrays in the same order give the same numbers.
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from sphwave.kernels import Kernel, kernel_w
+from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid, row_range
 from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, mls_value
 from sphwave.physics.plate import ThinPlate, visible
 
 
+class Cloud(NamedTuple):
+    """Particles sorted into the cells of `grid` (cell_start: ncells + 1) with their volume
+    m / rho; `order` maps the sorted index to the caller's index."""
+
+    pos: np.ndarray
+    vol: np.ndarray
+    kind: np.ndarray
+    cell_start: np.ndarray
+    grid: CellGrid
+    order: np.ndarray
+
+    @classmethod
+    def of_arrays(cls, pos, rho, mass, kind, grid: CellGrid) -> Cloud:
+        cells = cell_of_particles(pos, grid)
+        order, start = counting_sort(cells, grid.ncells)
+        return cls(np.ascontiguousarray(pos[order]), np.ascontiguousarray(mass[order] / rho[order]),
+                   np.ascontiguousarray(kind[order]), start, grid, order)
+
+    @classmethod
+    def around(cls, pos, rho, mass, kind, h: float) -> Cloud:
+        """`of_arrays` on a grid of 2h cells that covers the particles (arrays not from a
+        run)."""
+        reach = 2.0 * h
+        lo, hi = pos.min(axis=0) - reach, pos.max(axis=0) + reach
+        return cls.of_arrays(pos, rho, mass, kind, make_grid(lo[0], hi[0], lo[1], hi[1], reach))
+
+    @classmethod
+    def of_solver(cls, solver) -> Cloud:
+        """The solver's particles, already sorted by its last `sort` (no copy of pos)."""
+        p = solver.particles
+        return cls(p.pos, p.mass / p.rho, p.kind, solver.cell_start, solver.grid,
+                   np.arange(p.n))
+
+    def sorted(self, values: np.ndarray) -> np.ndarray:
+        """A per-particle field (in the caller's order) in the cloud's order."""
+        return np.ascontiguousarray(values[self.order], dtype=np.float64)
+
+
+@njit(cache=True, inline="always")
+def _cell(grid: CellGrid, x, z):
+    ix = min(max(int(np.floor((x - grid.x0) / grid.size)), 0), grid.nx - 1)
+    iz = min(max(int(np.floor((z - grid.z0) / grid.size)), 0), grid.nz - 1)
+    return iz * grid.nx + ix
+
+
 @njit(cache=True)
-def _sums(px, pz, xs, zs, vol, values, kern: Kernel, plate):
-    """(sum V W, sum f V W) at (px, pz) over the particles sorted by x in xs."""
-    reach = 2.0 * kern.h
-    lo = np.searchsorted(xs, px - reach)
-    hi = np.searchsorted(xs, px + reach)
+def _kernel_sum(px, pz, pos, vol, kind, start, grid: CellGrid, kern: Kernel, plate):
+    """sum V W at (px, pz) over the fluid."""
+    supp2 = 4.0 * kern.h * kern.h
+    cell = _cell(grid, px, pz)
     s = 0.0
-    sf = 0.0
-    supp2 = reach * reach
-    for b in range(lo, hi):
-        dx = px - xs[b]
-        dz = pz - zs[b]
-        r2 = dx * dx + dz * dz
-        if r2 >= supp2:
-            continue
-        if plate is not None and not visible(plate, px, pz, xs[b], zs[b], FLUID):
-            continue
-        vw = vol[b] * kernel_w(kern, np.sqrt(r2))
-        s += vw
-        sf += vw * values[b]
-    return s, sf
+    for drow in range(-1, 2):
+        lo, hi = row_range(start, cell, drow, grid.nx, grid.nz)
+        for b in range(lo, hi):
+            if kind[b] != FLUID:
+                continue
+            dx = px - pos[b, 0]
+            dz = pz - pos[b, 1]
+            r2 = dx * dx + dz * dz
+            if r2 >= supp2 or not visible(plate, px, pz, pos[b, 0], pos[b, 1], FLUID):
+                continue
+            s += vol[b] * kernel_w(kern, np.sqrt(r2))
+    return s
 
 
 @njit(cache=True)
-def _fields(px, pz, xs, zs, vol, values, kern: Kernel, plate, out):
+def _fields(px, pz, pos, vol, kind, start, grid: CellGrid, values, kern: Kernel, plate, out):
     """First-order MLS interpolation of `values` at each point (NaN with no fluid near)."""
-    reach = 2.0 * kern.h
-    supp2 = reach * reach
+    supp2 = 4.0 * kern.h * kern.h
     for i in range(px.shape[0]):
-        lo = np.searchsorted(xs, px[i] - reach)
-        hi = np.searchsorted(xs, px[i] + reach)
+        cell = _cell(grid, px[i], pz[i])
         m = NO_MOMENTS
-        for b in range(lo, hi):
-            dx = px[i] - xs[b]
-            dz = pz[i] - zs[b]
-            r2 = dx * dx + dz * dz
-            if r2 >= supp2:
-                continue
-            if plate is not None and not visible(plate, px[i], pz[i], xs[b], zs[b], FLUID):
-                continue
-            vw = vol[b] * kernel_w(kern, np.sqrt(r2))
-            m = add_moments(m, vw, vw * values[b], dx, dz)
+        for drow in range(-1, 2):
+            lo, hi = row_range(start, cell, drow, grid.nx, grid.nz)
+            for b in range(lo, hi):
+                if kind[b] != FLUID:
+                    continue
+                dx = px[i] - pos[b, 0]
+                dz = pz[i] - pos[b, 1]
+                r2 = dx * dx + dz * dz
+                if r2 >= supp2 or not visible(plate, px[i], pz[i], pos[b, 0], pos[b, 1], FLUID):
+                    continue
+                vw = vol[b] * kernel_w(kern, np.sqrt(r2))
+                m = add_moments(m, vw, vw * values[b], dx, dz)
         out[i] = mls_value(m) if m[0] > 0.0 else np.nan
 
 
 @njit(cache=True)
-def _surface(x, z_floor, z_top, xs, zs, vol, kern: Kernel, plate, tol):
+def _column_top(x, pos, kind, start, grid: CellGrid, reach):
+    """The highest fluid particle with x - reach <= x_b < x + reach (-inf if none)."""
+    ix = min(max(int(np.floor((x - grid.x0) / grid.size)), 0), grid.nx - 1)
+    top = -np.inf
+    for iz in range(grid.nz):
+        lo = start[iz * grid.nx + max(ix - 1, 0)]
+        hi = start[iz * grid.nx + min(ix + 1, grid.nx - 1) + 1]
+        for b in range(lo, hi):
+            if kind[b] == FLUID and x - reach <= pos[b, 0] < x + reach and pos[b, 1] > top:
+                top = pos[b, 1]
+    return top
+
+
+@njit(cache=True)
+def _surface(x, z_floor, z_top, pos, vol, kind, start, grid, kern: Kernel, plate, tol):
     """Highest z in [z_floor, z_top] where the kernel sum crosses 1/2 (z_floor if none)."""
     step = 0.25 * kern.h
     z_hi = z_top
     z = z_top
     while z > z_floor:
         z = max(z - step, z_floor)
-        s, _ = _sums(x, z, xs, zs, vol, vol, kern, plate)
-        if s >= 0.5:
+        if _kernel_sum(x, z, pos, vol, kind, start, grid, kern, plate) >= 0.5:
             lo = z
             hi = z_hi
             while hi - lo > tol:
                 mid = 0.5 * (lo + hi)
-                s, _ = _sums(x, mid, xs, zs, vol, vol, kern, plate)
-                if s >= 0.5:
+                if _kernel_sum(x, mid, pos, vol, kind, start, grid, kern, plate) >= 0.5:
                     lo = mid
                 else:
                     hi = mid
@@ -92,45 +154,61 @@ def _surface(x, z_floor, z_top, xs, zs, vol, kern: Kernel, plate, tol):
     return z_floor
 
 
-class Interpolator:
-    """SPH interpolation over the fluid particles of one snapshot."""
+def free_surface(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, x: float,
+                 floor: float = 0.0) -> float:
+    """Height z of the free surface above x (m). The search stops at `floor` (the bed, or
+    a plate's top face: Flume.floor), which a dry x gives."""
+    reach = 2.0 * kern.h
+    top = _column_top(float(x), cloud.pos, cloud.kind, cloud.cell_start, cloud.grid, reach)
+    if not np.isfinite(top):
+        return floor
+    return _surface(float(x), floor, top + reach, cloud.pos, cloud.vol, cloud.kind,
+                    cloud.cell_start, cloud.grid, kern, plate, 1e-4 * kern.h)
 
-    def __init__(self, pos: np.ndarray, rho: np.ndarray, mass: np.ndarray, kind: np.ndarray,
-                 kernel: Kernel, plate: ThinPlate | None = None,
-                 plate_top: tuple[float, float, float] | None = None) -> None:
-        fluid = np.flatnonzero(kind == FLUID)
-        order = fluid[np.argsort(pos[fluid, 0], kind="stable")]
-        self._order = order
-        self.xs = np.ascontiguousarray(pos[order, 0], dtype=np.float64)
-        self.zs = np.ascontiguousarray(pos[order, 1], dtype=np.float64)
-        self.vol = np.ascontiguousarray(mass[order] / rho[order], dtype=np.float64)
-        self.kernel = kernel
-        self.plate = plate
-        self.plate_top = plate_top  # (x0, x1, z) of the plate's top face (Flume.plate_top)
 
-    def free_surface(self, x: float) -> float:
-        """Height z of the free surface above x (m). Over a plate, the search stops at its
-        top face (a dry plate gives its top face)."""
-        floor = 0.0
-        top = self.plate_top
-        if top is not None and top[0] <= x <= top[1]:
-            floor = top[2]
-        reach = 2.0 * self.kernel.h
-        lo, hi = np.searchsorted(self.xs, [x - reach, x + reach])
-        if hi <= lo:
-            return floor
-        top = self.zs[lo:hi].max() + reach
-        return _surface(float(x), floor, top, self.xs, self.zs, self.vol, self.kernel,
-                        self.plate, 1e-4 * self.kernel.h)
+def field(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, values: np.ndarray, x,
+          z) -> np.ndarray | float:
+    """Interpolated (first-order MLS) value of a per-particle field (in the caller's order)
+    at the points (x, z); NaN where no fluid is within 2h."""
+    px, pz = np.broadcast_arrays(np.asarray(x, dtype=np.float64),
+                                 np.asarray(z, dtype=np.float64))
+    out = np.empty(px.size)
+    _fields(np.ascontiguousarray(px.ravel()), np.ascontiguousarray(pz.ravel()), cloud.pos,
+            cloud.vol, cloud.kind, cloud.cell_start, cloud.grid, cloud.sorted(values), kern,
+            plate, out)
+    return float(out[0]) if px.ndim == 0 else out.reshape(px.shape)
 
-    def field(self, values: np.ndarray, x, z) -> np.ndarray | float:
-        """Interpolated (first-order MLS) value of a per-particle field (an array over all
-        particles, as passed to the constructor) at the points (x, z); NaN where no fluid is
-        within 2h."""
-        px, pz = np.broadcast_arrays(np.asarray(x, dtype=np.float64),
-                                     np.asarray(z, dtype=np.float64))
-        out = np.empty(px.size)
-        vals = np.ascontiguousarray(values[self._order], dtype=np.float64)
-        _fields(np.ascontiguousarray(px.ravel()), np.ascontiguousarray(pz.ravel()), self.xs,
-                self.zs, self.vol, vals, self.kernel, self.plate, out)
-        return float(out[0]) if px.ndim == 0 else out.reshape(px.shape)
+
+def plate_pressures(cloud: Cloud, kern: Kernel, plate, press: np.ndarray,
+                    x_probe: float) -> tuple[float, float, float]:
+    """(F_z, p_above, p_below) of a plate (boundaries/plate.py): the pressure interpolated
+    on each effective face, from the fluid on that face's side, at every plate column and
+    at x_probe; F_z per unit width is the midpoint-rule integral of p_below - p_above. A
+    plate on the bed has no fluid below: p_below is 0 there (F_z = -int p_above)."""
+    xs = np.append(plate.columns, x_probe)
+    bottom, top = plate.faces
+    above = np.nan_to_num(field(cloud, kern, plate.visibility, press, xs, top))
+    below = np.zeros_like(above) if plate.on_bed else np.nan_to_num(
+        field(cloud, kern, plate.visibility, press, xs, bottom))
+    force = float(((below - above)[:-1]).sum() * plate.dp)
+    return force, float(above[-1]), float(below[-1])
+
+
+def piston_force(cloud: Cloud, kern: Kernel, press: np.ndarray, piston_x: float, dp: float,
+                 height: float) -> float:
+    """F_x per unit width on the piston: the pressure interpolated half a spacing in front
+    of its face x = X(t) (its first layer sits at X - dp/2), every dp up the flume, summed
+    by the midpoint rule; suction is not counted (no suction on a free surface)."""
+    zs = dp * (0.5 + np.arange(round(height / dp)))
+    face = piston_x + 0.5 * dp
+    p = np.nan_to_num(field(cloud, kern, None, press, np.full_like(zs, face), zs))
+    return float(np.clip(p, 0.0, None).sum() * dp)
+
+
+def energies(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, kind: np.ndarray,
+             gravity: float) -> tuple[float, float]:
+    """(kinetic, potential) energy of the fluid per unit width (J/m), potential from z = 0."""
+    f = kind == FLUID
+    m = mass[f]
+    return (0.5 * float((m * (vel[f] ** 2).sum(axis=1)).sum()),
+            float((m * gravity * pos[f, 1]).sum()))

@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from sphwave.io.vtu import Snapshot
-from sphwave.particles import FLUID, PLATE_BOTTOM, PLATE_TOP
-from sphwave.postprocess import Output, interpolator_for, load_output
+from sphwave.particles import FLUID
+from sphwave.postprocess import Output, cloud_for, load_output
+from sphwave.probes import free_surface
 
 FIELDS = {"pressure": ("pressure", "Pa"), "velocity": ("velocity magnitude", "m/s"),
           "density": ("density", "kg/m^3")}
@@ -47,19 +48,16 @@ def _frame(output: Output, snap: Snapshot, field: str, window_size: tuple[int, i
     x0, x1 = _xlim(output, xlim)
     values = _values(snap, field)
     x, z = snap.pos[:, 0], snap.pos[:, 1]
-    keep = (x >= x0 - fl.dp) & (x <= x1 + fl.dp)
-    if fl.plate_faces is not None:  # each plate side's layers reach into the other side
-        bottom, top = fl.plate_faces
-        ghost = np.isin(snap.kind, (PLATE_TOP, PLATE_BOTTOM)) & ((z < bottom) | (z > top))
-        keep &= ~ghost
+    keep = (x >= x0 - fl.dp) & (x <= x1 + fl.dp) & fl.drawn(snap.pos, snap.kind)
     fluid, solid = keep & (snap.kind == FLUID), keep & (snap.kind != FLUID)
 
     def cloud(mask: np.ndarray, y: float) -> pyvista.PolyData:
         return pyvista.PolyData(np.column_stack([x[mask], np.full(mask.sum(), y), z[mask]]))
 
-    interp = interpolator_for(output, snap)
+    probe = cloud_for(output, snap)
     xs = np.arange(max(x0, 0.5 * fl.dp), min(x1, fl.length) + 1e-9 * fl.dp, fl.dp)
-    zs = np.array([interp.free_surface(float(xi)) for xi in xs])
+    zs = np.array([free_surface(probe, output.kernel, output.solids.plate, float(xi),
+                                fl.floor(float(xi))) for xi in xs])
     width, height = window_size
     z0 = -fl.layers * fl.dp
     z1 = max(fl.height, float(z[keep].max(initial=fl.height)))

@@ -16,6 +16,7 @@ from sphwave.callbacks import (
     GaugeSampler,
     PlateProbes,
     Progress,
+    RunupProbe,
     Watchdog,
 )
 from sphwave.io.timeseries import TimeSeriesFile
@@ -51,7 +52,9 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     if scene.plate is not None:  # pressures at the plate's middle (gauge II in the seed)
         middle = scene.plate.start + 0.5 * scene.plate.length
         sim.callbacks["plate"] = PlateProbes(solver, series, replace(sample), middle)
-    if solver.piston is not None:
+    if scene.bed is not None:
+        sim.callbacks["runup"] = RunupProbe(series, replace(sample))
+    if solver.piston.motion is not None:
         sim.callbacks["energy"] = EnergyBudget(series, IterationInterval(5))
     if progress:
         sim.callbacks["progress"] = Progress(WallTimeInterval(1.0))

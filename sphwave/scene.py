@@ -121,6 +121,21 @@ def _floats(default: tuple[float, ...]) -> Any:
     return _spec(default, parse)
 
 
+def _vertices(default: tuple[tuple[float, float], ...]) -> Any:
+    def parse(path: str, value: Any) -> tuple[tuple[float, float], ...]:
+        if not isinstance(value, list | tuple) or len(value) < 2:
+            raise _type_error(path, "a list of at least two [x, z] pairs", value)
+        item = _number(float)
+        out = []
+        for i, pair in enumerate(value):
+            if not isinstance(pair, list | tuple) or len(pair) != 2:
+                raise _type_error(f"{path}[{i}]", "an [x, z] pair of numbers", pair)
+            out.append((item(f"{path}[{i}][0]", pair[0]), item(f"{path}[{i}][1]", pair[1])))
+        return tuple(out)
+
+    return _spec(default, parse)
+
+
 _PLATE_TOP = {"B": 0.5, "C": 0.75, "D": 1.0}  # top-face height as a fraction of depth
 
 
@@ -248,6 +263,15 @@ class Plate:
 
 
 @dataclass(frozen=True)
+class Bed:
+    """A sloping bed through the vertices ``profile`` = [[x, z], ...] [m], from the piston
+    (x = 0, z = 0) to the end wall (x = domain.length), x increasing, its first segment flat
+    (boundaries/beach.py). Without a [bed] the bed is flat, z = 0."""
+
+    profile: tuple[tuple[float, float], ...] = _vertices(((0.0, 0.0), (1.0, 0.0)))
+
+
+@dataclass(frozen=True)
 class Column:
     """A water column of ``width`` [m] against the left wall instead of a full flume (dam
     break); its height is ``domain.depth``."""
@@ -288,6 +312,7 @@ class Scene:
     plate: Plate | None = field(default=None, metadata={"section": Plate})
     gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
     column: Column | None = field(default=None, metadata={"section": Column})
+    bed: Bed | None = field(default=None, metadata={"section": Bed})
 
 
 # --- conversion
@@ -373,6 +398,8 @@ def _cross_check(s: Scene) -> None:
             "and it grows (measured: still water at 20 ppd reached 51 % of sqrt(g h) in "
             '0.5 s); use physics.boundary = "dbc" to run without a filter',
         )
+    if s.bed is not None:
+        _check_bed(s)
     if s.gauges:
         for x in s.gauges.x:
             if not 0 < x < d.length:
@@ -382,6 +409,47 @@ def _cross_check(s: Scene) -> None:
                     f"{x:g} is outside the domain; each x must be > 0 and "
                     f"< domain.length ({d.length:g})",
                 )
+
+
+def _piston_stroke(s: Scene) -> float:
+    """The piston's travel: Goring's S = sqrt(16 H h / 3) (wavemaker.py), or speed x time."""
+    w = s.wavemaker
+    if w is None:
+        return 0.0
+    if w.kind == "impulsive":
+        return w.speed * w.duration
+    return math.sqrt(16.0 * w.height * s.domain.depth / 3.0)
+
+
+def _check_bed(s: Scene) -> None:
+    """A profile from the piston's foot (0, 0) to the end wall, x increasing, inside the
+    flume, flat where the piston travels."""
+    pts, d = s.bed.profile, s.domain
+    key = "bed.profile"
+    if pts[0] != (0.0, 0.0):
+        raise _invalid(key, [list(p) for p in pts],
+                       f"must start at the piston's foot, [0, 0], not {list(pts[0])}")
+    for (x0, _), (x1, _) in zip(pts, pts[1:], strict=False):
+        if not x1 > x0:
+            raise _invalid(key, [list(p) for p in pts],
+                           f"x must increase from vertex to vertex ({x0:g} then {x1:g})")
+    if not math.isclose(pts[-1][0], d.length, rel_tol=1e-9):
+        raise _invalid(key, [list(p) for p in pts],
+                       f"must end at the end wall, x = domain.length ({d.length:g}), "
+                       f"not x = {pts[-1][0]:g}")
+    for x, z in pts:
+        if not 0.0 <= z < d.height:
+            raise _invalid(key, [list(p) for p in pts],
+                           f"z = {z:g} at x = {x:g}: each z must be >= 0 and < domain.height "
+                           f"({d.height:g})")
+    flat = 2.0 * s.resolution.coefh * s.resolution.dp + _piston_stroke(s)
+    if pts[1][1] != 0.0 or pts[1][0] < flat:
+        raise _invalid(key, [list(p) for p in pts],
+                       f"the first segment must be flat (z = 0) for at least the piston's "
+                       f"stroke + 2h = {flat:.4g} m, where the piston travels")
+    if s.plate is not None:
+        raise _invalid(key, [list(p) for p in pts],
+                       "a sloping bed with a [plate] is not supported; remove one of them")
 
 
 def scene_from_dict(data: Mapping[str, Any]) -> Scene:
@@ -415,11 +483,13 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
         if f.metadata.get("section") is None:
             out[f.name] = value
         elif value is not None:
-            out[f.name] = {
-                k: list(v) if isinstance(v, tuple) else v
-                for k, v in asdict(value).items()
-            }
+            out[f.name] = {k: _lists(v) for k, v in asdict(value).items()}
     return out
+
+
+def _lists(value: Any) -> Any:
+    """Tuples (nested too) as lists, for TOML."""
+    return [_lists(v) for v in value] if isinstance(value, tuple) else value
 
 
 def _parse_value(text: str) -> Any:

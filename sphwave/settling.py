@@ -39,7 +39,7 @@ def settle(solver: Solver, duration: float, tau: float,
     """Run `duration` seconds of damped settling with the piston held at its start, then
     set the fluid at rest and the clock to t = 0. `callbacks` (a watchdog, a progress line)
     run during it. Returns the number of settling steps."""
-    piston, solver.piston = solver.piston, None  # held: move_boundaries does nothing
+    solver.piston.hold(0.0)  # move_boundaries leaves it at its start
     p = solver.particles
     p.vel[p.kind == MOVING] = 0.0
     sim = Simulation(solver, duration)
@@ -48,7 +48,7 @@ def settle(solver: Solver, duration: float, tau: float,
     try:
         sim.run()
     finally:
-        solver.piston = piston
+        solver.piston.release()
     steps = solver.steps
     p.vel[p.kind == FLUID] = 0.0
     solver.t, solver.steps, solver.dt = 0.0, 0, 0.0

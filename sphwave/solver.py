@@ -1,40 +1,33 @@
-"""The WCSPH solver: effects chosen by the scene, the neighbour list, and one symplectic step."""
+"""The WCSPH solver: the scheme a scene names, its solids, the neighbour list and one
+symplectic step."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from sphwave.forces import compute_rates
+from sphwave.boundaries import Piston
+from sphwave.forces import Rates, compute_rates
 from sphwave.geometry import Flume
 from sphwave.integrate import close_density, corrector, predictor, stable_dt
 from sphwave.kernels import Kernel
-from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid
-from sphwave.particles import FIXED, MOVING, Particles
+from sphwave.neighbors import CellGrid, Neighbours, cell_of_particles, counting_sort, make_grid
+from sphwave.particles import Particles
 from sphwave.physics.boundary import ModifiedDBC, wall_density
-from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
-from sphwave.physics.plate import ThinPlate
-from sphwave.physics.repulsion import LennardJonesRepulsion
-from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
-from sphwave.physics.xsph import XSPH
-from sphwave.wavemaker import GoringPiston, ImpulsivePiston
+from sphwave.scheme import Scheme, Solids
 
 
-class Effects(NamedTuple):
-    """The effects a scene names; None means not computed (compiled out of the loops)."""
-
-    laminar: LaminarViscosity | None = None
-    artificial: MonaghanArtificialViscosity | None = None
-    diffusion: MolteniColagrossi | None = None
-    xsph: XSPH | None = None
-    density_filter: MLSFilter | ShepardFilter | None = None
-    plate: ThinPlate | None = None
-    repulsion: LennardJonesRepulsion | None = None
-    walls: ModifiedDBC | None = None  # None: the seed's dynamic boundary (continuity only)
+def flume_grid(pos: np.ndarray, flume: Flume, h: float) -> CellGrid:
+    """The cell grid of a run: cells of 2h over the particles at t = 0, the piston's stroke
+    and half the flume's height above it (for splashes)."""
+    reach = 2.0 * h
+    lo = pos.min(axis=0) - reach
+    hi = pos.max(axis=0) + reach
+    return make_grid(lo[0], hi[0] + flume.piston.stroke, lo[1],
+                     max(hi[1], flume.height) + 0.5 * flume.height, reach)
 
 
 @dataclass
@@ -45,10 +38,9 @@ class Solver:
     flume: Flume
     kernel: Kernel
     eos: TaitEOS
-    gravity: float
-    effects: Effects
+    scheme: Scheme
+    solids: Solids
     cfl: float
-    piston: GoringPiston | ImpulsivePiston | None = None
     density_update: str = "verlet"  # or "midpoint", the seed's Eq. 12 (integrate.py)
     t: float = 0.0
     steps: int = 0
@@ -56,44 +48,45 @@ class Solver:
 
     def __post_init__(self) -> None:
         p = self.particles
-        reach = 2.0 * self.kernel.h
-        stroke = self.piston.stroke if self.piston else 0.0
-        lo = p.pos.min(axis=0) - reach
-        hi = p.pos.max(axis=0) + reach
-        self.grid: CellGrid = make_grid(lo[0], hi[0] + stroke, lo[1],
-                                        max(hi[1], self.flume.height) + 0.5 * self.flume.height,
-                                        reach)
+        self.grid: CellGrid = flume_grid(p.pos, self.flume, self.kernel.h)
         n = p.n
         self.press = np.empty(n)
-        self.acc = np.zeros((n, 2))
-        self.drho = np.zeros(n)
-        self.xsph_vel = np.zeros((n, 2))
-        self.visc_rate = np.zeros(n)
+        self.out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
         self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
-        self._moving = p.kind == MOVING
-        if self.piston is not None:
-            # The piston and the bed within one kernel support of its stroke keep the dynamic
-            # boundary (no ghost node): with ghost resets there, fluid leaked into the bed at
-            # the foot of the decelerating piston (measured, docs/method.md).
-            reach = self.piston.stroke + 2.0 * self.kernel.h
-            p.mirror[self._moving | ((p.kind == FIXED) & (p.pos[:, 0] < reach))] = 0.0
         self.move_boundaries(self.t)
         self.sort()
         self.rates()
 
+    @property
+    def piston(self) -> Piston:
+        return self.flume.piston
+
+    @property
+    def gravity(self) -> float:
+        return self.scheme.gravity
+
+    @property
+    def acc(self) -> np.ndarray:
+        return self.out.acc
+
+    @property
+    def drho(self) -> np.ndarray:
+        return self.out.drho
+
+    @property
+    def neighbours(self) -> Neighbours:
+        """The cell list of the current (sorted) particle order."""
+        return Neighbours(self.cell, self.cell_start, self.grid.nx, self.grid.nz)
+
     # -- pieces of a step ---------------------------------------------------------------
     def move_boundaries(self, t: float) -> None:
         """Prescribed motion of the piston particles at time t."""
-        if self.piston is None:
-            return
-        p, m = self.particles, self._moving
-        p.pos[m, 0] = p.pos0[m, 0] + self.piston.position(t)
-        p.vel[m, 0] = self.piston.velocity(t)
+        self.piston.move(self.particles, t)
 
     def piston_x(self) -> float:
-        return self.piston.position(self.t) if self.piston else 0.0
+        return self.piston.position(self.t)
 
     def sort(self) -> None:
         """Counting-sort the particles into cells (and reorder every array to match)."""
@@ -101,31 +94,28 @@ class Solver:
         order, self.cell_start = counting_sort(cells, self.grid.ncells)
         self.particles.reorder(order)
         self.cell = cells[order]
-        self._moving = self.particles.kind == MOVING
 
     def rates(self) -> None:
-        p, e, g = self.particles, self.effects, self.grid
+        p = self.particles
         tait_pressure(self.eos, p.rho, self.press)
-        compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.cell,
-                      self.cell_start, g.nx, g.nz, self.kernel, self.gravity, e.laminar,
-                      e.artificial, e.diffusion, e.xsph, e.plate, e.repulsion, self.acc, self.drho,
-                      self.xsph_vel, self.visc_rate)
+        compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.neighbours,
+                      self.kernel, self.scheme, self.solids, self.out)
 
     def filter_density(self) -> None:
-        p, g, f = self.particles, self.grid, self.effects.density_filter
+        p, f = self.particles, self.scheme.density_filter
         out = np.empty_like(p.rho)
-        filter_density(p.pos, p.rho, p.mass, p.kind, self.cell, self.cell_start, g.nx, g.nz,
-                       self.kernel, isinstance(f, MLSFilter), self.effects.plate, out)
+        filter_density(p.pos, p.rho, p.mass, p.kind, self.neighbours, self.kernel,
+                       isinstance(f, MLSFilter), self.solids.plate, out)
         p.rho[:] = out
 
     def reset_walls(self) -> None:
         """Wall densities from their ghost nodes (physics/boundary.py)."""
-        p, g = self.particles, self.grid
-        wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start, g, self.kernel,
-                     self.effects.plate, self.effects.walls)
+        p = self.particles
+        wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start, self.grid,
+                     self.kernel, self.solids.plate, self.solids.ghosted, self.scheme.walls)
 
     def stable_dt(self) -> float:
-        return stable_dt(self.acc, self.visc_rate, self.particles.kind, self.kernel.h,
+        return stable_dt(self.out.acc, self.out.visc_rate, self.particles.kind, self.kernel.h,
                          self.eos.c0, self.cfl)
 
     def _due(self, effect: MLSFilter | ShepardFilter | ModifiedDBC | None) -> bool:
@@ -138,8 +128,8 @@ class Solver:
         entry (computed at the end of the previous step or in __post_init__; with the Verlet
         density update the accelerations there use the pressure at n + 1/2, and serve only
         to predict v^{n+1/2} and the time step)."""
-        filter_due = self._due(self.effects.density_filter)
-        walls_due = self._due(self.effects.walls)
+        filter_due = self._due(self.scheme.density_filter)
+        walls_due = self._due(self.scheme.walls)
         if filter_due:
             self.filter_density()
         if walls_due:
@@ -148,14 +138,14 @@ class Solver:
             self.rates()
         if dt is None:
             dt = self.stable_dt()
-        p = self.particles
+        p, r, s = self.particles, self.out, self.solids.floor
         midpoint = self.density_update == "midpoint"
-        predictor(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
-                  self.eos.rho0, self._pos_n, self._vel_n, self._rho_n)
+        predictor(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, s, self._pos_n,
+                  self._vel_n, self._rho_n)
         self.move_boundaries(self.t + 0.5 * dt)
         self.rates()
-        corrector(p.pos, p.vel, p.rho, p.kind, self.acc, self.drho, self.xsph_vel, dt,
-                  self.eos.rho0, self._pos_n, self._vel_n, self._rho_n, midpoint)
+        corrector(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, s, self._pos_n,
+                  self._vel_n, self._rho_n, midpoint)
         self.t += dt
         self.steps += 1
         self.dt = dt
@@ -163,6 +153,6 @@ class Solver:
         self.sort()
         self.rates()
         if not midpoint:
-            close_density(p.rho, p.kind, self.drho, dt, self.eos.rho0)
+            close_density(p.rho, p.kind, r.drho, dt, s)
             tait_pressure(self.eos, p.rho, self.press)  # outputs see the pressure at n + 1
         return dt

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sphwave.build import build_solver
-from sphwave.geometry import mirror_offsets, wet_outline
+from sphwave.geometry import mirror_offsets
 from sphwave.particles import FIXED, FLUID, MOVING
 from sphwave.physics.boundary import wall_density
 from sphwave.scene import scene_from_dict
@@ -22,7 +22,7 @@ def _solver(**plate):
 
 def test_mirror_through_faces_and_corners():
     s = _solver()
-    outline = wet_outline(s.flume)
+    outline = s.flume.wet_outline()
     pts = np.array([[0.31, -0.03], [-0.01, 0.15], [1.05, 0.11], [-0.03, -0.01], [1.01, -0.05]])
     ghosts = pts + mirror_offsets(pts, outline)
     # bed, piston face and end wall mirror along the normal; the two bottom corners through
@@ -35,8 +35,8 @@ def test_step_faces_mirror_into_the_fluid():
     """Plate on the bed (A): every step particle's ghost lies in the fluid, outside the step."""
     s = _solver(position="A", start=0.4, length=0.2, thickness=0.04)
     p = s.particles
-    x0, x1, _, _ = s.flume.plate_box
-    top = s.flume.plate_faces[1]
+    x0, x1, _, _ = s.flume.plate.box
+    top = s.flume.plate.faces[1]
     step = (p.kind == FIXED) & (p.pos[:, 0] >= x0 - 1e-9) & (p.pos[:, 0] <= x1 + 1e-9) \
         & (p.pos[:, 1] > 0.0)
     g = p.pos[step] + p.mirror[step]
@@ -61,7 +61,7 @@ def test_ghost_density_extrapolates_a_linear_field_exactly():
     p.mass[fluid] = p.rho[fluid] * DP * DP
     before = p.rho.copy()
     wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, s.cell_start, s.grid, s.kernel,
-                 None, s.effects.walls)
+                 s.solids.plate, s.solids.ghosted, s.scheme.walls)
     ghost_z = (p.pos + p.mirror)[:, 1]
     deep = walls & (ghost_z < 0.2 - 2.0 * s.kernel.h)  # full support by construction
     above = walls & (p.pos[:, 1] > 0.2 + 2.0 * s.kernel.h)  # no fluid near the ghost

@@ -8,14 +8,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sphwave.forces import compute_rates
+from sphwave.forces import Rates, compute_rates
 from sphwave.kernels import make_kernel
-from sphwave.neighbors import cell_of_particles, counting_sort, make_grid
+from sphwave.neighbors import Neighbours, cell_of_particles, counting_sort, make_grid
 from sphwave.particles import FLUID
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
+from sphwave.scheme import Scheme, Solids
 
 DP, RHO0, C0, G = 0.01, 1000.0, 14.0, 9.81
 EOS = TaitEOS(RHO0, C0, 7.0)
@@ -48,8 +49,9 @@ def rates(pos, vel, rho, mass, kern, laminar=None, artificial=None, diffusion=No
     kind = np.full(n, FLUID, dtype=np.int8)
     acc, drho, xv, vr = np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n)
     args = [np.ascontiguousarray(a[order]) for a in (pos, vel, rho, press, mass, kind)]
-    compute_rates(*args, cells[order], start, grid.nx, grid.nz, kern, gravity, laminar,
-                  artificial, diffusion, xsph, None, None, acc, drho, xv, vr)
+    scheme = Scheme(gravity, laminar, artificial, diffusion, xsph)
+    compute_rates(*args, Neighbours(cells[order], start, grid.nx, grid.nz), kern, scheme,
+                  Solids(), Rates(acc, drho, xv, vr))
     back = np.empty(n, dtype=np.int64)
     back[order] = np.arange(n)
     return acc[back], drho[back], xv[back]

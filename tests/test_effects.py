@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphwave.build import build_solver, effects_from_scene
+from sphwave.build import build_solver, scheme_from_scene
 from sphwave.particles import FIXED, MOVING, PLATE_TOP
 from sphwave.physics.boundary import ModifiedDBC
 from sphwave.physics.filters import MLSFilter, ShepardFilter
@@ -13,13 +13,13 @@ from sphwave.scene import scene_from_dict
 
 def _effects(**physics):
     scene = scene_from_dict({"physics": physics})
-    return effects_from_scene(scene, 0.026, 14.0)
+    return scheme_from_scene(scene, 0.026, 14.0)
 
 
 def test_none_means_absent():
     e = _effects(viscosity="none", density_filter="none", xsph=0.0, density_diffusion="none",
                  boundary="dbc")
-    assert all(v is None for v in e)
+    assert all(v is None for v in e._replace(gravity=None))
 
 
 def test_named_effects_are_built():
@@ -36,7 +36,7 @@ def test_named_effects_are_built():
 def test_plate_visibility_only_with_a_plate():
     no_plate = build_solver(scene_from_dict({"domain": {"length": 1.0},
                                              "resolution": {"dp": 0.04}}))
-    assert no_plate.effects.plate is None
+    assert no_plate.solids.plate is None
 
 
 def _diffusion_rate(kind):
@@ -84,8 +84,8 @@ def _lj_solver(wall_repulsion, drop=0.0):
 def test_wall_repulsion_is_named_by_the_scene():
     """Absent by default (no plate: no repulsion at all); named, it comes from the bed, the
     end wall and the piston only."""
-    assert _lj_solver("none")[0].effects.repulsion is None
-    rep = _lj_solver("lennard_jones")[0].effects.repulsion
+    assert _lj_solver("none")[0].scheme.repulsion is None
+    rep = _lj_solver("lennard_jones")[0].scheme.repulsion
     assert rep.kinds == (1 << FIXED) | (1 << MOVING) and not rep.kinds & (1 << PLATE_TOP)
 
 

@@ -67,7 +67,7 @@ def still_drift(scene, outdir):
     the 18 m flume at 10 ppd: +3.3 J/m by 4 s, the fluid's centre of mass lifted by 0.09 mm as
     the lattice settles on the walls."""
     sim = make_simulation(scene, outdir, progress=False)
-    sim.solver.piston = None  # held at rest: move_boundaries() leaves it, no power
+    sim.solver.piston.hold(0.0)  # held at its start: move_boundaries() leaves it, no power
     sim.solver.particles.vel[sim.solver.particles.kind == MOVING] = 0.0
     sim.run()
     energy = total_energy(outdir)

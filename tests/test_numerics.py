@@ -9,11 +9,12 @@ import pytest
 from sphwave.build import build_solver
 from sphwave.integrate import predictor
 from sphwave.kernels import make_kernel
-from sphwave.neighbors import cell_of_particles, counting_sort, make_grid
-from sphwave.particles import FIXED, FLUID
+from sphwave.neighbors import Neighbours, cell_of_particles, counting_sort, make_grid
+from sphwave.particles import FIXED, FLUID, kind_mask
 from sphwave.physics.filters import filter_density
 from sphwave.run import make_simulation
 from sphwave.scene import load_scene, scene_from_dict
+from sphwave.scheme import DensityFloor
 
 CASES = Path(__file__).parents[1] / "cases"
 
@@ -36,11 +37,11 @@ def test_mls_filter_reproduces_a_linear_density_exactly(name):
     order, start = counting_sort(cells, grid.ncells)
     pos, rho, mass, kind, cells = pos[order], rho[order], mass[order], kind[order], cells[order]
     out = np.empty_like(rho)
-    filter_density(pos, rho, mass, kind, cells, start, grid.nx, grid.nz, kern, True, None, out)
+    nbrs = Neighbours(cells, start, grid.nx, grid.nz)
+    filter_density(pos, rho, mass, kind, nbrs, kern, True, None, out)
     assert np.max(np.abs(out - rho)) < 1e-9 * 1000.0
     shepard = np.empty_like(rho)
-    filter_density(pos, rho, mass, kind, cells, start, grid.nx, grid.nz, kern, False, None,
-                   shepard)
+    filter_density(pos, rho, mass, kind, nbrs, kern, False, None, shepard)
     assert np.max(np.abs(shepard - rho)) > 1e-3  # Shepard is not exact: the test can fail
 
 
@@ -176,7 +177,8 @@ def test_boundary_density_is_clamped_at_rho0():
     rho = np.array([1000.0])
     kind = np.array([FIXED], dtype=np.int8)
     pos_n, vel_n, rho_n = np.empty((1, 2)), np.empty((1, 2)), np.empty(1)
-    predictor(pos, vel, rho, kind, np.zeros((1, 2)), np.array([-50.0]), xsph, 0.1, 1000.0,
+    walls = DensityFloor(rho0=1000.0, clamped=kind_mask(FIXED))
+    predictor(pos, vel, rho, kind, np.zeros((1, 2)), np.array([-50.0]), xsph, 0.1, walls,
               pos_n, vel_n, rho_n)
     assert rho[0] == 1000.0 and np.all(pos == 0.0)
 

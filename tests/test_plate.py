@@ -38,7 +38,7 @@ class CrossingWatch:
 
     def __init__(self, sim) -> None:
         self.schedule = IterationInterval(1)
-        self.plate = sim.solver.flume.plate
+        self.plate = sim.solver.flume.plate.visibility
         self.last = self._positions(sim)
         self.crossings = []
 
@@ -64,7 +64,7 @@ class CrossingWatch:
 
 
 def watch_crossings(sim) -> CrossingWatch | None:
-    if sim.solver.flume.plate is None:  # a plate on the bed (A) has no fluid below
+    if sim.solver.flume.plate.on_bed:  # a plate on the bed (A) has no fluid below
         return None
     sim.callbacks["crossings"] = CrossingWatch(sim)
     return sim.callbacks["crossings"]
@@ -90,25 +90,25 @@ def still_b(request, tmp_path_factory):
 def test_still_pressures_are_hydrostatic_on_both_faces(still_b):
     sim, _ = still_b
     ser = sim.callbacks["plate"].series
-    probes = sim.callbacks["plate"]
+    z_below, z_above = sim.solver.flume.plate.faces
     t = ser.column("plate", "time")
     late = t >= 1.0  # after the initial settling
     depth = sim.solver.flume.depth
     above = ser.column("plate", "pressure_above")[late].mean()
     below = ser.column("plate", "pressure_below")[late].mean()
-    assert above == pytest.approx(RHO * G * (depth - probes.z_above), rel=0.02)
-    assert below == pytest.approx(RHO * G * (depth - probes.z_below), rel=0.02)
+    assert above == pytest.approx(RHO * G * (depth - z_above), rel=0.02)
+    assert below == pytest.approx(RHO * G * (depth - z_below), rel=0.02)
 
 
 def test_still_force_is_buoyancy(still_b):
     """Net upward force = rho g (effective thickness) L, within 10 % (the issue's band)."""
     sim, _ = still_b
     ser = sim.callbacks["plate"].series
-    probes = sim.callbacks["plate"]
+    plate = sim.solver.flume.plate
     late = ser.column("plate", "time") >= 1.0
     force = ser.column("plate", "force_z")[late].mean()
-    length = len(probes.columns) * sim.solver.flume.dp
-    buoyancy = RHO * G * (probes.z_above - probes.z_below) * length
+    length = len(plate.columns) * sim.solver.flume.dp
+    buoyancy = RHO * G * (plate.faces[1] - plate.faces[0]) * length
     assert force == pytest.approx(buoyancy, rel=0.10)
 
 
@@ -165,7 +165,7 @@ def test_fluid_beside_an_end_sees_one_copy_of_the_plate_whatever_its_height():
     of the mid-plane, a vibration of 1e-9 m switched it, and the particles at the plate's
     ends burst in 30 s of still water (docs/validation.md, Hard cases)."""
     particles, flume, _ = build_geometry(plate_scene("B"))
-    thin = flume.plate
+    thin = flume.plate.visibility
     plate = (particles.kind == PLATE_TOP) | (particles.kind == PLATE_BOTTOM)
     idx = np.flatnonzero(plate)
 

@@ -10,8 +10,8 @@ import pytest
 
 from sphwave.cli import main
 from sphwave.kernels import make_kernel
-from sphwave.postprocess import extract_gauges, interpolator_for, load_output, write_gauges
-from sphwave.probes import Interpolator
+from sphwave.postprocess import cloud_for, extract_gauges, load_output, write_gauges
+from sphwave.probes import Cloud, field, free_surface
 from sphwave.render import render_movie, render_snapshot
 from sphwave.run import make_simulation
 from sphwave.scene import SceneError, scene_from_dict
@@ -43,12 +43,35 @@ def test_gauges_from_files_match_the_in_run_gauges(outdir):
     assert np.isfinite(g["pressure"]).all()
 
 
+def test_plate_force_from_the_files_is_the_in_run_force(outdir):
+    """The plate's force and pressures recomputed from the VTU series (the particles' ids
+    and arrays as written, the run's probes and cell grid) equal the in-run /plate records
+    at the snapshot times to 1e-9 relative (the issue's bar; they agree to round-off)."""
+    g = extract_gauges(outdir, GAUGES, plate=True)
+    with h5py.File(outdir / "timeseries.h5") as f:
+        t_run = f["plate/time"][:]
+        rows = [int(np.flatnonzero(np.abs(t_run - t) < 1e-9)[0]) for t in g["time"]]
+        for key in ("force_z", "pressure_above", "pressure_below"):
+            recorded = f[f"plate/{key}"][:][rows]
+            assert np.abs(recorded).min() > 1.0  # not trivially zero
+            np.testing.assert_allclose(g[key], recorded, rtol=1e-9, atol=0)
+
+
+def test_plate_force_needs_a_plate(tmp_path):
+    scene = scene_from_dict({"name": "flat", "domain": {"length": 1.0},
+                             "resolution": {"dp": 0.04}, "time": {"end": 0.02},
+                             "output": {"interval": 0.01}})
+    make_simulation(scene, tmp_path, progress=False).run()
+    with pytest.raises(SceneError, match="no \\[plate\\]"):
+        extract_gauges(tmp_path, [0.5], plate=True)
+
+
 def test_still_water_surface_at_the_depth(outdir):
     out = load_output(outdir)
-    interp = interpolator_for(out, out.snapshot(out.nearest(0.0)))
+    cloud = cloud_for(out, out.snapshot(out.nearest(0.0)))
     dp, depth = out.scene.resolution.dp, out.scene.domain.depth
     for x in (0.3, 0.6, 0.9, 1.0):
-        assert abs(interp.free_surface(x) - depth) < 0.1 * dp
+        assert abs(free_surface(cloud, out.kernel, None, x) - depth) < 0.1 * dp
 
 
 @pytest.mark.parametrize("name, coefh", [("wendland", 2.0), ("cubic", 1.3)])
@@ -65,10 +88,10 @@ def test_surface_of_a_lattice_under_a_solitary_wave(name, coefh):
         columns.append(np.column_stack([np.full(zs.size, xc), zs]))
     pos = np.concatenate(columns)
     rho = np.full(len(pos), 1000.0)
-    interp = Interpolator(pos, rho, rho * dp * dp, np.zeros(len(pos), np.int8),
-                          make_kernel(name, coefh * dp))
+    kern = make_kernel(name, coefh * dp)
+    cloud = Cloud.around(pos, rho, rho * dp * dp, np.zeros(len(pos), np.int8), kern.h)
     xs = np.arange(0.1, length - 0.1, 0.25 * dp)
-    err = np.array([interp.free_surface(x) for x in xs]) - surface(xs)
+    err = np.array([free_surface(cloud, kern, None, x) for x in xs]) - surface(xs)
     assert np.abs(err).max() < 0.1 * dp
 
 
@@ -77,7 +100,7 @@ def test_hydrostatic_pressure_from_the_first_snapshot(outdir):
     snap = out.snapshot(0)
     dp, depth = out.scene.resolution.dp, out.scene.domain.depth
     x, z = np.meshgrid(np.linspace(0.2, 1.0, 9), np.arange(dp, depth - 3 * dp + 1e-9, 0.5 * dp))
-    p = interpolator_for(out, snap).field(snap.pressure, x, z)
+    p = field(cloud_for(out, snap), out.kernel, out.solids.plate, snap.pressure, x, z)
     exact = out.scene.fluid.rho0 * out.scene.fluid.gravity * (depth - z)
     assert np.abs(p / exact - 1.0).max() < 0.02
 
@@ -117,6 +140,10 @@ def test_cli(outdir, tmp_path, capsys):
     assert main(["gauges", str(outdir), "--x", "0.5", "1.0", "-o", str(tmp_path / "g.csv")]) == 0
     assert "7 snapshots" in capsys.readouterr().out
     assert (tmp_path / "g.csv").read_text().startswith("time,eta_x0.5,eta_x1\n")
+    assert main(["gauges", str(outdir), "--x", "0.5", "--plate", "-o",
+                 str(tmp_path / "p.csv")]) == 0
+    header = (tmp_path / "p.csv").read_text().splitlines()[0]
+    assert header == "time,eta_x0.5,plate_force_z,plate_pressure_above,plate_pressure_below"
     assert main(["render", str(outdir), "--time", "0.1", "--field", "density",
                  "-o", str(tmp_path / "r.png")]) == 0
     rgb = iio.imread(tmp_path / "r.png")[..., :3].reshape(-1, 3)

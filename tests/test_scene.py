@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 
 from sphwave.scene import (
+    Bed,
     Column,
     Domain,
     Fluid,
@@ -358,7 +359,7 @@ def _allowed(section: str, key: str) -> list[str]:
 
 SECTIONS = {"domain": Domain, "resolution": Resolution, "fluid": Fluid, "physics": Physics,
             "time": Time, "wavemaker": Wavemaker, "plate": Plate, "column": Column,
-            "gauges": Gauges, "output": Output}
+            "gauges": Gauges, "output": Output, "bed": Bed}
 
 
 def test_every_key_and_default_is_documented_in_the_readme() -> None:
@@ -369,7 +370,10 @@ def test_every_key_and_default_is_documented_in_the_readme() -> None:
         for f in fields(section):
             default, text = getattr(section(), f.name), docs[name][f.name]
             where = f"{name}.{f.name} [{text}]"
-            if isinstance(default, bool):
+            if text.startswith("required"):  # its default alone is not a valid scene
+                with pytest.raises(SceneError, match=f"{name}.{f.name}"):
+                    scene_from_dict({name: {}})
+            elif isinstance(default, bool):
                 assert text == str(default).lower(), where
             elif isinstance(default, tuple):
                 assert tuple(float(v) for v in text.split(",")) == default, where

@@ -14,7 +14,7 @@ import pytest
 from conftest import SpeedLog
 
 from sphwave.particles import FLUID
-from sphwave.probes import Interpolator
+from sphwave.probes import Cloud, field
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 from sphwave.schedules import TimeInterval
@@ -59,10 +59,10 @@ def test_bed_pressure_is_hydrostatic(tank):
     rho g h, h the still-water depth, within 2 %."""
     sim, _, _ = tank
     s = sim.solver
-    p = s.particles
-    interp = Interpolator(p.pos, p.rho, p.mass, p.kind, s.kernel)
+    cloud = Cloud.of_solver(s)
     for x in (0.25, 0.5, 0.75):
-        assert interp.field(s.press, x, 0.0) == pytest.approx(1000.0 * 9.81 * 0.2, rel=0.02)
+        bed = field(cloud, s.kernel, None, s.press, x, 0.0)
+        assert bed == pytest.approx(1000.0 * 9.81 * 0.2, rel=0.02)
 
 
 def test_spurious_currents_stay_small(tank):

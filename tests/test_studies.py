@@ -34,7 +34,7 @@ def assert_image(path: Path) -> None:
 
 
 def test_accuracy_ladder_rows_are_the_rungs_runs(tmp_path):
-    from sphwave.analysis.accuracy import accuracy_ladder
+    from sphwave.studies.accuracy import accuracy_ladder
 
     scene = scene_from_dict(TINY)
     rows = accuracy_ladder(scene, [4, 6], tmp_path, progress=False)
@@ -63,7 +63,7 @@ TINY_PLATE = ('name = "p"\n[domain]\nlength = 2.5\n[resolution]\ndp = 0.04\n'
 
 def test_ladder_orders_recover_a_known_order(tmp_path):
     """Errors e = 5 / ppd^1.5 on three rungs: each rung's observed order is 1.5."""
-    from sphwave.analysis.accuracy import _finish
+    from sphwave.studies.accuracy import _finish
 
     rows = [{"ppd": n, "particles": 10 * n, "steps": n, "wall_s": 1.0,
              "celerity_error": 5.0 / n**1.5} for n in (10, 20, 40)]
@@ -72,7 +72,7 @@ def test_ladder_orders_recover_a_known_order(tmp_path):
 
 
 def test_richardson_order_recovers_a_known_order():
-    from sphwave.analysis.accuracy import richardson_order
+    from sphwave.studies.accuracy import richardson_order
 
     ppds = [10, 20, 40]
     for p in (1.0, 2.0):  # v = v_exact + C / ppd^p
@@ -84,7 +84,7 @@ def test_richardson_order_recovers_a_known_order():
 def test_plate_ladder_compares_each_rung_with_the_finest(tmp_path):
     """A plate's reference is the finest rung: the coarse rung's error is its own value (as
     its files give it) over the finest's, and the crests are the gauges' records'."""
-    from sphwave.analysis.accuracy import accuracy_ladder
+    from sphwave.studies.accuracy import accuracy_ladder
 
     case = tmp_path / "plate.toml"
     case.write_text(TINY_PLATE)
@@ -126,7 +126,7 @@ def test_plate_study_cli(tmp_path, capsys):
 def test_the_packaged_seed_table_is_the_published_one():
     """The study prints the seed's Tables 2 and 5 from the package's copy; it must hold the
     numbers of the project's shared data (where a checkout has it beside it)."""
-    from sphwave.study import read_seed_table
+    from sphwave.analysis.plate import read_seed_table
 
     if not SHARED_SEED_TABLE.is_file():
         pytest.skip(f"{SHARED_SEED_TABLE}: the project's shared data is not beside this checkout")

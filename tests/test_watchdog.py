@@ -55,8 +55,8 @@ def test_penetration_is_the_depth_behind_the_nearest_solid_surface():
     scene = scene_from_dict({"domain": {"length": 2.0}, "resolution": {"dp": 0.02},
                              "plate": {"position": "B", "start": 1.0, "length": 0.4}})
     flume = build_geometry(scene)[1]
-    bottom, top = flume.plate_faces
-    x0, x1 = flume.plate_box[:2]
+    bottom, top = flume.plate.faces
+    x0, x1 = flume.plate.box[:2]
     end = x1 + 0.01  # the plate's end face, dp/2 beyond its last column
     points = {(0.5, -0.02 / 3): 0.02 / 3, (0.1 - 0.004, 0.1): 0.004, (2.003, 0.1): 0.003,
               (1.2, top - 0.003): 0.003, (1.2, bottom + 0.002): 0.002,

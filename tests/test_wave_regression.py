@@ -159,10 +159,11 @@ def test_plate_force_equals_an_independent_integral_of_the_face_pressures(run):
     times = probes.series.column("plate", "time")
     recorded = probes.series.column("plate", "force_z")[np.argmin(np.abs(times - t))]
     f = p.kind == FLUID
-    thin, kern, dp = sim.solver.flume.plate, sim.solver.kernel, sim.solver.flume.dp
-    args = (p.pos[f], press[f], p.mass[f] / p.rho[f], kern, probes.columns)
-    above = face_pressure(*args, probes.z_above, thin.zm, thin.x0, thin.x1)
-    below = face_pressure(*args, probes.z_below, thin.zm, thin.x0, thin.x1)
+    plate, kern, dp = sim.solver.flume.plate, sim.solver.kernel, sim.solver.flume.dp
+    thin, (z_below, z_above) = plate.visibility, plate.faces
+    args = (p.pos[f], press[f], p.mass[f] / p.rho[f], kern, plate.columns)
+    above = face_pressure(*args, z_above, thin.zm, thin.x0, thin.x1)
+    below = face_pressure(*args, z_below, thin.zm, thin.x0, thin.x1)
     ours = float((below - above).sum() * dp)
     assert abs(ours) > 10.0  # N/m: the wave is over the plate, the force is not trivially 0
     assert recorded == pytest.approx(ours, rel=1e-9)

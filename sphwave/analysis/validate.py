@@ -65,7 +65,7 @@ def gauge_metrics(outdir: str | Path) -> dict:
 
 def seed_comparison(outdir: str | Path, metrics: dict) -> dict | None:
     """For the seed's plate scene at a lettered position: its Table 2 next to ours."""
-    from sphwave.study import read_seed_table
+    from sphwave.analysis.plate import read_seed_table
 
     scene = load_scene(Path(outdir) / "scene.resolved.toml")
     if scene.plate is None or not isinstance(scene.plate.position, str):

@@ -42,7 +42,7 @@ from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import CellGrid, row_range
-from sphwave.particles import FIXED, FLUID, MOVING
+from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, linear_fit
 from sphwave.physics.plate import visible
 
@@ -59,16 +59,17 @@ class ModifiedDBC(NamedTuple):
 
 @njit(cache=True, parallel=True)
 def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate,
-                 mdbc: ModifiedDBC):
-    """Set rho of every FIXED and MOVING particle that has a ghost node (mirror != 0) whose
-    support is full, from the fluid there; the others keep theirs."""
+                 ghosted: int, mdbc: ModifiedDBC):
+    """Set rho of every particle of a ghosted kind (bit k of `ghosted` for kind k,
+    Solids.ghosted) that has a ghost node (mirror != 0) whose support is full, from the
+    fluid there; the others keep theirs. `plate` is the thin plate's visibility or None."""
     h = kern.h
     inv_h = 1.0 / h
     supp2 = 4.0 * h * h
     inv_cell = 1.0 / grid.size
     for a in prange(pos.shape[0]):
-        if (kind[a] != FIXED and kind[a] != MOVING) or (mirror[a, 0] == 0.0
-                                                         and mirror[a, 1] == 0.0):
+        if (ghosted >> kind[a]) & 1 == 0 or (mirror[a, 0] == 0.0
+                                                    and mirror[a, 1] == 0.0):
             continue  # not a wall, or a wall with no ghost node
         xg = pos[a, 0] + mirror[a, 0]
         zg = pos[a, 1] + mirror[a, 1]
@@ -85,8 +86,7 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
                 r2 = dx * dx + dz * dz
                 if r2 * h * h >= supp2:
                     continue
-                if plate is not None and not visible(plate, xg, zg, pos[b, 0], pos[b, 1],
-                                                     kind[b]):
+                if not visible(plate, xg, zg, pos[b, 0], pos[b, 1], kind[b]):
                     continue
                 mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
                 vw = mw / rho[b]

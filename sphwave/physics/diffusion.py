@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
+from sphwave.jit import pair_term
 
 
 class MolteniColagrossi(NamedTuple):
@@ -30,11 +30,13 @@ class MolteniColagrossi(NamedTuple):
     gamma: float = 7.0
 
 
-@njit(cache=True, inline="always")
-def molteni_colagrossi_term(
-    diff: MolteniColagrossi, rho_a: float, rho_b: float, dz: float, vol_b: float,
-    r_dot_gradw: float, r2eta: float,
-) -> float:
+@pair_term
+def molteni_colagrossi_term(diff: MolteniColagrossi | None, rho_a: float, rho_b: float,
+                            dz: float, vol_b: float, r_dot_gradw: float, r2eta: float) -> float:
+    """The diffusion term of the fluid pair (a, b) in drho_a/dt; 0 without the effect (and
+    x + 0 folds away: jit.FASTMATH has nsz)."""
+    if diff is None:
+        return 0.0
     # r_ab . grad_a W < 0, so (rho_a - rho_b) * it pulls rho_a towards rho_b; dz = z_a - z_b,
     # and a hydrostatic rho_a - rho_b = -drho_dz dz gives no diffusion.
     dyn = rho_a - rho_b

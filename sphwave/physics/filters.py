@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
-from sphwave.neighbors import row_range
+from sphwave.neighbors import Neighbours, row_range
 from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, mls_value
 from sphwave.physics.plate import visible
@@ -31,11 +31,12 @@ class ShepardFilter(NamedTuple):
 
 
 @njit(cache=True, parallel=True)
-def filter_density(pos, rho, mass, kind, cell, cell_start, nx, nz, kern: Kernel, mls: bool,
-                   plate, out):
+def filter_density(pos, rho, mass, kind, nbrs: Neighbours, kern: Kernel, mls: bool, plate,
+                   out):
     """Filtered density of every fluid particle into `out` (boundaries copied)."""
     n = pos.shape[0]
     supp2 = 4.0 * kern.h * kern.h
+    cell, cell_start, nx, nz = nbrs.cell, nbrs.cell_start, nbrs.nx, nbrs.nz
     for a in prange(n):
         if kind[a] != FLUID:
             out[a] = rho[a]
@@ -51,8 +52,7 @@ def filter_density(pos, rho, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
                 r2 = dx * dx + dz * dz
                 if r2 >= supp2:
                     continue
-                if plate is not None and not visible(plate, xa, za, pos[b, 0], pos[b, 1],
-                                                     kind[b]):
+                if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
                     continue
                 mw = mass[b] * kernel_w(kern, np.sqrt(r2))
                 m = add_moments(m, mw / rho[b], mw, dx, dz)

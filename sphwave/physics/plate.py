@@ -28,8 +28,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
-
+from sphwave.jit import pair_term
 from sphwave.particles import FLUID, PLATE_BOTTOM, PLATE_TOP
 
 
@@ -41,9 +40,13 @@ class ThinPlate(NamedTuple):
     z_hi: float  # the bottom and top sets)
 
 
-@njit(cache=True, inline="always")
-def visible(plate: ThinPlate, xa: float, za: float, xb: float, zb: float, kind_b: int) -> bool:
-    """Whether point/particle a (fluid or a probe point) sees particle b of kind kind_b."""
+@pair_term
+def visible(plate: ThinPlate | None, xa: float, za: float, xb: float, zb: float,
+            kind_b: int) -> bool:
+    """Whether point/particle a (fluid or a probe point) sees particle b of kind kind_b;
+    always, when there is no thin plate (None)."""
+    if plate is None:
+        return True
     over_a = xa >= plate.x0 and xa <= plate.x1
     if kind_b == PLATE_TOP or kind_b == PLATE_BOTTOM:
         own = zb >= plate.z_lo and zb <= plate.z_hi

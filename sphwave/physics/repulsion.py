@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
+from sphwave.jit import pair_term
 
 
 class LennardJonesRepulsion(NamedTuple):
@@ -31,24 +31,16 @@ class LennardJonesRepulsion(NamedTuple):
     kinds: int  # bit k set: particles of kind k repel (particles.py; never FLUID, bit 0)
 
 
-def kind_mask(*kinds: int) -> int:
-    """The `kinds` bit mask for these particle kinds."""
-    mask = 0
-    for k in kinds:
-        mask |= 1 << k
-    return mask
-
-
-@njit(cache=True, inline="always")
-def repels(rep: LennardJonesRepulsion, kind: int) -> bool:
-    return (rep.kinds >> kind) & 1 == 1
-
-
-@njit(cache=True, inline="always")
-def repulsion_factor(rep: LennardJonesRepulsion, r2: float) -> float:
-    """Multiplies x_ab (zero at and beyond r0)."""
-    if r2 >= rep.r0 * rep.r0:
-        return 0.0
-    q2 = rep.r0 * rep.r0 / r2
-    q4 = q2 * q2
-    return rep.d * (q4 * q4 * q4 - q4) / r2
+@pair_term
+def repulsion_term(rep: LennardJonesRepulsion | None, ax: float, az: float, kind_b: int,
+                   r2: float, dx: float, dz: float) -> tuple[float, float]:
+    """(ax, az) plus the force from particle b when its kind repels (factor * x_ab; zero at
+    and beyond r0)."""
+    if rep is None or (rep.kinds >> kind_b) & 1 != 1:
+        return ax, az
+    rf = 0.0
+    if r2 < rep.r0 * rep.r0:
+        q2 = rep.r0 * rep.r0 / r2
+        q4 = q2 * q2
+        rf = rep.d * (q4 * q4 * q4 - q4) / r2
+    return ax + rf * dx, az + rf * dz

@@ -5,14 +5,15 @@
 `MonaghanArtificialViscosity` (Monaghan 1992), for approaching pairs (v_ab . r_ab < 0):
     dv_a/dt -= sum_b m_b Pi_ab grad_a W_ab,  Pi_ab = -alpha c0 mu_ab / rho_bar_ab,
     mu_ab = h v_ab . r_ab / (|r_ab|^2 + eta^2).
-Both return the factor that multiplies a vector (v_ab for laminar, grad_a W for artificial).
+Each term takes the effect, or None: then it leaves the accumulator as it is, and the effect
+is compiled out (sphwave/jit.py).
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
+from sphwave.jit import pair_term
 
 
 class LaminarViscosity(NamedTuple):
@@ -25,21 +26,23 @@ class MonaghanArtificialViscosity(NamedTuple):
     h: float
 
 
-@njit(cache=True, inline="always")
-def laminar_factor(
-    visc: LaminarViscosity, mb: float, rho_a: float, rho_b: float, r_dot_gradw: float, r2eta: float
-) -> float:
-    """Multiplies v_ab."""
-    return mb * 4.0 * visc.nu * r_dot_gradw / ((rho_a + rho_b) * r2eta)
+@pair_term
+def laminar_term(visc: LaminarViscosity | None, ax: float, az: float, mb: float, rho_a: float,
+                 rho_b: float, r_dot_gradw: float, r2eta: float, du: float,
+                 dw: float) -> tuple[float, float]:
+    """(ax, az) plus the laminar term, factor * v_ab."""
+    if visc is None:
+        return ax, az
+    lf = mb * 4.0 * visc.nu * r_dot_gradw / ((rho_a + rho_b) * r2eta)
+    return ax + lf * du, az + lf * dw
 
 
-@njit(cache=True, inline="always")
-def artificial_factor(
-    visc: MonaghanArtificialViscosity, mb: float, rho_a: float, rho_b: float, v_dot_r: float,
-    r2eta: float,
-) -> float:
-    """Multiplies grad_a W_ab (to be added to dv_a/dt); zero for receding pairs."""
-    if v_dot_r >= 0.0:
+@pair_term
+def artificial_term(visc: MonaghanArtificialViscosity | None, mb: float, rho_a: float,
+                    rho_b: float, v_dot_r: float, r2eta: float) -> float:
+    """Monaghan's -m_b Pi_ab, to be added to the factor of grad_a W_ab in dv_a/dt; 0 for
+    receding pairs and without the effect (x + 0 folds away: jit.FASTMATH has nsz)."""
+    if visc is None or v_dot_r >= 0.0:
         return 0.0
     mu = visc.h * v_dot_r / r2eta
     return mb * visc.alpha * visc.c0 * mu / (0.5 * (rho_a + rho_b))

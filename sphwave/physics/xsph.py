@@ -7,14 +7,19 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from numba import njit
+from sphwave.jit import pair_term
+from sphwave.kernels import Kernel, kernel_w
 
 
 class XSPH(NamedTuple):
     eps: float
 
 
-@njit(cache=True, inline="always")
-def xsph_factor(xsph: XSPH, mb: float, rho_a: float, rho_b: float, w: float) -> float:
-    """Multiplies (v_b - v_a)."""
-    return xsph.eps * mb * w / (0.5 * (rho_a + rho_b))
+@pair_term
+def xsph_term(xsph: XSPH | None, xu: float, xw: float, mb: float, rho_a: float, rho_b: float,
+              kern: Kernel, r: float, du: float, dw: float) -> tuple[float, float]:
+    """(xu, xw) plus the XSPH correction of the fluid pair, factor * (v_b - v_a)."""
+    if xsph is None:
+        return xu, xw
+    xf = xsph.eps * mb * kernel_w(kern, r) / (0.5 * (rho_a + rho_b))
+    return xu - xf * du, xw - xf * dw

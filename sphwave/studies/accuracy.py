@@ -20,11 +20,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from sphwave.analysis.plate import position_metrics
 from sphwave.analysis.validate import gauge_metrics
 from sphwave.io.tables import write_table
 from sphwave.run import make_simulation
 from sphwave.scene import Scene
-from sphwave.study import position_metrics
 
 
 def _rung(scene: Scene, ppd: float, outdir: Path, progress: bool) -> dict:

@@ -1,0 +1,134 @@
+"""The flume's walls: the flat bed, the piston (optionally moving) and the end wall.
+
+Each is ceil(2h/dp) layers of dynamic boundary particles (Crespo et al. 2007) on the fluid's
+lattice, its first layer dp from the nearest fluid particle: the bed at z = -dp/2 - j dp, the
+piston at x = X(t) - dp/2 - j dp, the end wall at x = L + dp/2 + j dp. Their density is
+clamped at rho0 from below and, with ModifiedDBC, reset from ghost nodes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sphwave.particles import FIXED, MOVING, Particles
+from sphwave.wavemaker import GoringPiston, ImpulsivePiston
+
+
+class Wall:
+    """The rules the walls share: dynamic boundary particles of kind FIXED, clamped at rho0,
+    ghost nodes under ModifiedDBC, `physics.wall_repulsion` for Monaghan's force, all drawn."""
+
+    kinds: tuple[int, ...] = (FIXED,)
+    clamped = True
+    ghosted = True
+    repulsion_key = "wall_repulsion"
+
+    def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:
+        return np.ones(len(pos), dtype=bool)
+
+
+@dataclass(frozen=True)
+class FlatBed(Wall):
+    """The bed z = 0 under the whole flume (and under the end wall)."""
+
+    length: float
+
+    def particles(self, lattice) -> list[Particles]:
+        xs = np.concatenate([lattice.cols, self.length + lattice.outward])
+        return [lattice.solid(xs, -lattice.outward, FIXED)]
+
+    def surface(self) -> list[tuple[float, float]]:
+        """The bed's surface from the piston to the end wall, as a polyline."""
+        return [(0.0, 0.0), (self.length, 0.0)]
+
+    def height(self, x: np.ndarray) -> np.ndarray:
+        return np.zeros_like(np.asarray(x, dtype=np.float64))
+
+    def takes(self, pos: np.ndarray) -> np.ndarray:
+        return pos[:, 1] < 0.0
+
+    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        return np.maximum(-pos[:, 1], 0.0)
+
+
+@dataclass(frozen=True)
+class EndWall(Wall):
+    """The vertical wall at x = L, from the bed to the top of the flume."""
+
+    length: float
+
+    def particles(self, lattice) -> list[Particles]:
+        return [lattice.solid(self.length + lattice.outward, lattice.walls_z, FIXED)]
+
+    def takes(self, pos: np.ndarray) -> np.ndarray:
+        return pos[:, 0] > self.length
+
+    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        return np.maximum(pos[:, 0] - self.length, 0.0)
+
+
+@dataclass
+class Piston(Wall):
+    """The wall at x = X(t), moved by a wavemaker's prescribed motion (None: it stands still).
+    It reaches down through the bed's depth and fills the corner itself, so that no fluid
+    slips under it as it moves (boundary particles do not interact with each other, so
+    passing over the bed costs nothing). `hold(t)` keeps it where it is at t, at rest, until
+    `release()` (settling.py).
+
+    With ModifiedDBC, the piston and the bed within one kernel support of its stroke keep
+    the dynamic boundary (no ghost node, `dynamic_zone`): with ghost resets there, fluid
+    leaked into the bed at the foot of the decelerating piston (measured, docs/method.md)."""
+
+    motion: GoringPiston | ImpulsivePiston | None = None
+    held_at: float | None = None  # the position it is held at (None: it follows its motion)
+    kinds = (MOVING,)
+
+    def particles(self, lattice) -> list[Particles]:
+        zs = np.concatenate([-lattice.outward[::-1], lattice.walls_z])
+        return [lattice.solid(-lattice.outward, zs, MOVING)]
+
+    @property
+    def stroke(self) -> float:
+        return self.motion.stroke if self.motion is not None else 0.0
+
+    def hold(self, t: float) -> None:
+        self.held_at = self.position(t)
+
+    def release(self) -> None:
+        self.held_at = None
+
+    def position(self, t: float) -> float:
+        """X(t), the face's displacement from x = 0 (m)."""
+        if self.held_at is not None:
+            return self.held_at
+        return self.motion.position(t) if self.motion is not None else 0.0
+
+    def velocity(self, t: float) -> float:
+        """dX/dt (m/s); 0 while held."""
+        if self.held_at is not None or self.motion is None:
+            return 0.0
+        return self.motion.velocity(t)
+
+    def move(self, particles: Particles, t: float) -> None:
+        """Place the piston's particles at time t (nothing while held or without motion)."""
+        if self.held_at is not None or self.motion is None:
+            return
+        m = particles.kind == MOVING
+        particles.pos[m, 0] = particles.pos0[m, 0] + self.motion.position(t)
+        particles.vel[m, 0] = self.motion.velocity(t)
+
+    def dynamic_zone(self, particles: Particles, reach: float) -> np.ndarray:
+        """The wall particles that keep the dynamic boundary: the piston and the bed within
+        `reach` of its stroke (none without motion)."""
+        if self.motion is None:
+            return np.zeros(particles.n, dtype=bool)
+        near = (particles.kind == FIXED) & (particles.pos[:, 0] < self.stroke + reach)
+        return (particles.kind == MOVING) | near
+
+    def takes(self, pos: np.ndarray) -> np.ndarray:
+        return pos[:, 0] < 0.0
+
+    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        return np.maximum(piston_x - pos[:, 0], 0.0)

@@ -1,0 +1,35 @@
+"""The piston's work against the fluid, beside the fluid's energy."""
+
+from __future__ import annotations
+
+from sphwave.io.timeseries import TimeSeriesFile
+from sphwave.probes import Cloud, energies, piston_force
+
+
+class EnergyBudget:
+    """Work done by the piston against the fluid, W = int F_x u_p dt, beside the fluid's
+    kinetic and potential energy -> /energy. F_x is probes.piston_force; W is accumulated
+    by the trapezoidal rule. Whatever W - (dKE + dPE) is left is dissipated."""
+
+    UNITS = {"time": "s", "kinetic": "J/m", "potential": "J/m", "piston_work": "J/m",
+             "piston_force": "N/m"}
+
+    def __init__(self, series: TimeSeriesFile, schedule) -> None:
+        self.series = series
+        self.schedule = schedule
+        self._last = None  # (t, F u)
+        self.work = 0.0
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        p, fl = s.particles, s.flume
+        force = piston_force(Cloud.of_solver(s), s.kernel, s.press, s.piston_x(), fl.dp,
+                             fl.height)
+        power = force * s.piston.velocity(s.t)
+        if self._last is not None:
+            self.work += 0.5 * (power + self._last[1]) * (s.t - self._last[0])
+        self._last = (s.t, power)
+        kinetic, potential = energies(p.pos, p.vel, p.mass, p.kind, s.gravity)
+        row = {"time": s.t, "kinetic": kinetic, "potential": potential,
+               "piston_work": self.work, "piston_force": force}
+        self.series.append("energy", row, self.UNITS)

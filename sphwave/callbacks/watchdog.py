@@ -1,0 +1,92 @@
+"""The instability watchdog: stops a run that goes bad, with a report and its last good state."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sphwave.io.vtu import write_vtu
+from sphwave.particles import FLUID
+
+
+class InstabilityError(RuntimeError):
+    """The run went bad; the message says where, when and what."""
+
+
+class Watchdog:
+    """Stops a run that goes bad, on by default: a NaN/Inf position, velocity or density, a
+    fluid particle out of the tank or inside the plate, a density outside
+    [rho0 (1 - band), rho0 (1 + band)], or dt below time.dt_min. It keeps a copy of the
+    last state that passed, writes it as `last_good_state.vtu` in `directory` when it trips,
+    and raises InstabilityError naming the step, the time, the worst particles and their
+    neighbourhood."""
+
+    def __init__(self, schedule, dt_min: float, directory=None, band: float = 0.3) -> None:
+        self.schedule = schedule
+        self.dt_min = dt_min
+        self.directory = directory
+        self.band = band
+        self.last_good = None  # (time, step, Particles, pressure)
+
+    def problems(self, solver) -> tuple[str, np.ndarray]:
+        """What is wrong (empty if nothing) and a per-particle badness mask."""
+        p = solver.particles
+        finite = np.isfinite(p.pos).all(axis=1) & np.isfinite(p.vel).all(axis=1) \
+            & np.isfinite(p.rho)
+        if not finite.all():
+            return "non-finite position, velocity or density", ~finite
+        fluid = p.kind == FLUID
+        out = fluid & (solver.flume.outside(p.pos, solver.piston_x())
+                       | solver.flume.in_plate(p.pos))
+        if out.any():
+            return "fluid particles left the tank or entered a solid", out
+        rho0 = solver.eos.rho0
+        off = fluid & (np.abs(p.rho / rho0 - 1.0) > self.band)
+        if off.any():
+            return (f"density outside rho0 (1 +- {self.band:g}) = [{rho0 * (1 - self.band):g}, "
+                    f"{rho0 * (1 + self.band):g}] kg/m^3"), off
+        if solver.steps > 0 and solver.dt < self.dt_min:
+            return (f"time step collapsed to {solver.dt:.3g} s (< time.dt_min = "
+                    f"{self.dt_min:g} s)"), np.zeros(p.n, dtype=bool)
+        return "", np.zeros(p.n, dtype=bool)
+
+    def __call__(self, sim) -> None:
+        s = sim.solver
+        what, bad = self.problems(s)
+        if not what:
+            self.last_good = (s.t, s.steps, s.particles.copy(), s.press.copy())
+            return
+        raise InstabilityError(self._report(s, what, bad))
+
+    def _report(self, s, what: str, bad: np.ndarray) -> str:
+        p = s.particles
+        lines = [f"{what} at step {s.steps}, t = {s.t:.6g} s ({int(bad.sum())} particles)"]
+        for i in np.flatnonzero(bad)[:3]:
+            lines.append(f"  particle id {p.pid[i]}: x = {p.pos[i, 0]:.4g}, z = {p.pos[i, 1]:.4g}"
+                         f" m, u = ({p.vel[i, 0]:.3g}, {p.vel[i, 1]:.3g}) m/s, rho = "
+                         f"{p.rho[i]:.6g}; {self._neighbourhood(s, i)}")
+        if self.last_good is not None and self.directory is not None:
+            path = self._write_last_good(s)
+            lines.append(f"  last good state (t = {self.last_good[0]:.6g} s, step "
+                         f"{self.last_good[1]}) written to {path}")
+        return "\n".join(lines)
+
+    @staticmethod
+    def _neighbourhood(s, i: int) -> str:
+        p = s.particles
+        d = np.hypot(*(p.pos - p.pos[i]).T)
+        near = (d < 2.0 * s.kernel.h) & (np.arange(p.n) != i)
+        if not np.isfinite(p.pos[i]).all() or not near.any():
+            return "no neighbours within 2h"
+        return (f"{int(near.sum())} neighbours within 2h ({int((p.kind[near] != FLUID).sum())}"
+                f" boundary), their rho in [{p.rho[near].min():.6g}, {p.rho[near].max():.6g}],"
+                f" max speed {np.hypot(*p.vel[near].T).max():.3g} m/s")
+
+    def _write_last_good(self, s) -> str:
+        t, step, p, press = self.last_good
+        path = Path(self.directory) / "last_good_state.vtu"
+        write_vtu(path, p.pos, p.vel, press, p.rho, p.mass, p.kind, p.pid,
+                  {"time": t, "step": float(step), "smoothing_length": s.kernel.h,
+                   "kernel": float(s.kernel.kind), "dp": s.flume.dp, "depth": s.flume.depth})
+        return str(path)
