@@ -122,7 +122,7 @@ class Flume:
         """Mask of points beyond the first layer of a wall: out of the tank."""
         half = 0.5 * self.dp
         return ((pos[:, 0] < piston_x - half) | (pos[:, 0] > self.length + half)
-                | (pos[:, 1] < self.bed.height(pos[:, 0]) - half)
+                | (pos[:, 1] < self.bed.surface_height(pos[:, 0]) - half)
                 | ~np.isfinite(pos).all(axis=1))
 
     def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:
@@ -146,7 +146,7 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
     layers = math.ceil(2.0 * coefh - 1e-9)
     length = round(length / dp) * dp
     lattice = Lattice(length, height, depth, dp, layers, eos, gravity)
-    bed = FlatBed(length) if profile is None else SlopingBed(np.asarray(profile, float))
+    bed = FlatBed(length) if profile is None else SlopingBed(np.asarray(profile, float), dp)
     thin = None if plate is None else Plate.on_lattice(*plate, lattice)
     flume = Flume(length, height, depth, dp, layers, bed, Piston(motion), EndWall(length), thin)
     cols = lattice.cols

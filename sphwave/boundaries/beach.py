@@ -9,6 +9,14 @@ points above the profile. With ModifiedDBC each wall particle's ghost node is it
 image through the profile itself (geometry.py), so the walls' densities see the true slope
 (English et al. 2021, who use such ghost nodes for exactly this); with the seed's dynamic
 boundary the fluid sees the staircase.
+
+The surface the particles make is the staircase's, `surface_height`: half a spacing above
+the highest bed particle of each lattice column, which lies from dp/2 below to dp/2 above
+the profile; a fluid particle resting on a stair can be dp/2 below the profile and still be
+outside the solid. The checks for fluid inside the solid (`penetration`, Flume.outside) use
+it; the run-up uses the profile. (Columns shifted to follow the profile, with the fluid's
+lattice kept, left rows of holes over the slope and still water reached 30 % of sqrt(g d):
+docs/notebook.md, 2026-12-16.)
 """
 
 from __future__ import annotations
@@ -17,16 +25,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sphwave.boundaries.polyline import nearest_points
 from sphwave.boundaries.walls import Wall
 from sphwave.particles import FIXED, Particles
 
 
 @dataclass(frozen=True)
 class SlopingBed(Wall):
-    """A bed through the vertices `profile` ((k, 2): x increasing from 0 to L, z >= 0)."""
+    """A bed through the vertices `profile` ((k, 2): x increasing from 0 to L, z >= 0), on a
+    lattice of spacing dp."""
 
     profile: np.ndarray
+    dp: float
 
     @property
     def length(self) -> float:
@@ -54,20 +63,23 @@ class SlopingBed(Wall):
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 1] < self.height(pos[:, 0])
 
-    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
-        """The distance to the profile of the points below it; 0 above it."""
-        depth = np.zeros(len(pos))
-        under = self.takes(pos)
-        if under.any():
-            near = nearest_points(pos[under], self.profile)
-            depth[under] = np.hypot(*(near - pos[under]).T)
-        return depth
+    def surface_height(self, x: np.ndarray) -> np.ndarray:
+        """The staircase's surface over x: dp/2 above the highest bed particle of the
+        lattice column x lies in (at z = dp/2 + k dp, below the profile: `particles`),
+        ceil((b - dp/2) / dp) dp for the profile's height b at the column's centre."""
+        dp = self.dp
+        col = dp * (0.5 + np.floor(np.asarray(x, dtype=np.float64) / dp))
+        return np.ceil((self.height(col) - 0.5 * dp) / dp - 1e-9) * dp
 
-    def shoreline(self, pos: np.ndarray, dp: float) -> tuple[float, float]:
+    def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        """How far points lie below the staircase's surface (0 above it)."""
+        return np.maximum(self.surface_height(pos[:, 0]) - pos[:, 1], 0.0)
+
+    def shoreline(self, pos: np.ndarray) -> tuple[float, float]:
         """(x, z) of the water's edge on the bed: the bed under the fluid particle furthest
         up the slope among those within 1.5 dp of the bed (the wetted film; the first fluid
         layer sits dp/2 to dp above the surface). `pos` holds the fluid particles."""
-        wet = pos[:, 1] - self.height(pos[:, 0]) < 1.5 * dp
+        wet = pos[:, 1] - self.height(pos[:, 0]) < 1.5 * self.dp
         if not wet.any():
             return float("nan"), float("nan")
         x = float(pos[wet, 0].max())

@@ -39,6 +39,6 @@ class RunupProbe:
     def __call__(self, sim) -> None:
         s = sim.solver
         p, fl = s.particles, s.flume
-        x, z = fl.bed.shoreline(p.pos[p.kind == FLUID], fl.dp)
+        x, z = fl.bed.shoreline(p.pos[p.kind == FLUID])
         self.series.append("runup", {"time": s.t, "x": x, "z": z, "runup": z - fl.depth},
                            self.UNITS)
