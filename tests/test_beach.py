@@ -108,11 +108,12 @@ def test_no_leak_at_the_toe_or_the_shoreline(still_beach):
 
 
 def test_runup_probe_finds_the_still_shoreline(still_beach):
-    """In still water the water's edge stays at the still level: /runup within one spacing
-    of it (the edge is the bed under the highest particle of the wetted film)."""
+    """In still water the water's edge stays at the still level: /runup within half a
+    spacing of it (the top row's particles start dp/2 under the surface; the edge is the top
+    of the highest wetted particle's cell)."""
     _, out, _, _ = still_beach
     with h5py.File(out / "timeseries.h5") as f:
         runup, x = f["runup/runup"][:], f["runup/x"][:]
     assert len(runup) > 100
-    assert np.abs(runup).max() < DP
+    assert np.abs(runup).max() < 0.5 * DP
     assert np.abs(x - (0.2 + 20.0 * DEPTH)).max() < 20.0 * DP

@@ -76,12 +76,13 @@ class SlopingBed(Wall):
         return np.maximum(self.surface_height(pos[:, 0]) - pos[:, 1], 0.0)
 
     def shoreline(self, pos: np.ndarray) -> tuple[float, float]:
-        """(x, z) of the water's edge on the bed: the bed under the fluid particle furthest
-        up the slope among those within 1.5 dp of the bed (the wetted film; the first fluid
-        layer sits dp/2 to dp above the surface). `pos` holds the fluid particles."""
+        """(x, z) of the water's edge on the bed: the fluid particle furthest up the slope
+        among those within 1.5 dp of the profile (the wetted film; its first layer sits
+        dp/2 to dp above the bed), at the top of its cell, z + dp/2, where the water's
+        surface meets the bed (still water: the top row's particles at h - dp/2 give h).
+        `pos` holds the fluid particles."""
         wet = pos[:, 1] - self.height(pos[:, 0]) < 1.5 * self.dp
         if not wet.any():
             return float("nan"), float("nan")
-        x = float(pos[wet, 0].max())
-        return x, float(self.height(np.array([x]))[0])
-
+        i = np.flatnonzero(wet)[np.argmax(pos[wet, 0])]
+        return float(pos[i, 0]), float(pos[i, 1] + 0.5 * self.dp)
