@@ -122,7 +122,7 @@ class Flume:
         """Mask of points beyond the first layer of a wall: out of the tank."""
         half = 0.5 * self.dp
         return ((pos[:, 0] < piston_x - half) | (pos[:, 0] > self.length + half)
-                | (pos[:, 1] < self.bed.surface_height(pos[:, 0]) - half)
+                | (self.bed.penetration(pos) > half)
                 | ~np.isfinite(pos).all(axis=1))
 
     def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:

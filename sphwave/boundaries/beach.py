@@ -13,8 +13,9 @@ boundary the fluid sees the staircase.
 The surface the particles make is the staircase's, `surface_height`: half a spacing above
 the highest bed particle of each lattice column, which lies from dp/2 below to dp/2 above
 the profile; a fluid particle resting on a stair can be dp/2 below the profile and still be
-outside the solid. The checks for fluid inside the solid (`penetration`, Flume.outside) use
-it; the run-up uses the profile. (Columns shifted to follow the profile, with the fluid's
+outside the solid, and one at a riser is a stair's width from being inside. The checks for
+fluid inside the solid (`penetration`, and Flume.outside through it) use the staircase; the
+run-up uses the profile. (Columns shifted to follow the profile, with the fluid's
 lattice kept, left rows of holes over the slope and still water reached 30 % of sqrt(g d):
 docs/notebook.md, 2026-12-16.)
 """
@@ -64,16 +65,25 @@ class SlopingBed(Wall):
         return pos[:, 1] < self.height(pos[:, 0])
 
     def surface_height(self, x: np.ndarray) -> np.ndarray:
-        """The staircase's surface over x: dp/2 above the highest bed particle of the
-        lattice column x lies in (at z = dp/2 + k dp, below the profile: `particles`),
+        """The staircase's top over x: dp/2 above the highest bed particle of the lattice
+        column x lies in (at z = dp/2 + k dp, below the profile: `particles`),
         ceil((b - dp/2) / dp) dp for the profile's height b at the column's centre."""
         dp = self.dp
         col = dp * (0.5 + np.floor(np.asarray(x, dtype=np.float64) / dp))
         return np.ceil((self.height(col) - 0.5 * dp) / dp - 1e-9) * dp
 
     def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
-        """How far points lie below the staircase's surface (0 above it)."""
-        return np.maximum(self.surface_height(pos[:, 0]) - pos[:, 1], 0.0)
+        """How far points lie inside the staircase (the union of its columns, each dp wide,
+        up to its top): the shorter of the way up to the column's top and the way sideways
+        to a neighbouring column whose top is below the point (a stair's riser); 0 outside."""
+        dp = self.dp
+        x, z = pos[:, 0], pos[:, 1]
+        depth = self.surface_height(x) - z
+        left = x - dp * np.floor(x / dp)  # the way to the column's left and right edges
+        for side, way in ((-1.0, left), (1.0, dp - left)):
+            open_side = self.surface_height(x + side * dp) <= z
+            depth = np.where(open_side, np.minimum(depth, way), depth)
+        return np.maximum(depth, 0.0)
 
     def shoreline(self, pos: np.ndarray) -> tuple[float, float]:
         """(x, z) of the water's edge on the bed: the fluid particle furthest up the slope

@@ -46,8 +46,6 @@ class FlatBed(Wall):
     def height(self, x: np.ndarray) -> np.ndarray:
         return np.zeros_like(np.asarray(x, dtype=np.float64))
 
-    surface_height = height  # the particles' surface is the bed's
-
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 1] < 0.0
 
