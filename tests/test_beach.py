@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from conftest import SpeedLog
 
+from sphwave.boundaries import SlopingBed
 from sphwave.build import build_geometry
 from sphwave.particles import FIXED, FLUID
 from sphwave.run import make_simulation
@@ -117,3 +118,18 @@ def test_runup_probe_finds_the_still_shoreline(still_beach):
     assert len(runup) > 100
     assert np.abs(runup).max() < 0.5 * DP
     assert np.abs(x - (0.2 + 20.0 * DEPTH)).max() < 20.0 * DP
+
+
+def test_depth_inside_the_staircase_is_the_shorter_way_out():
+    """Hand-placed points on the 1:19.85 beach of cases/solitary_beach.toml at 20 ppd, round
+    the stair at x = 7.08 m: the column 7.07-7.08 m has its top at 0.15 m, the next one
+    (7.08-7.09 m) at 0.16 m."""
+    profile = np.array([[0.0, 0.0], [4.0, 0.0], [10.0, 6.0 / 19.85]])
+    bed = SlopingBed(profile, 0.01)
+    points = {(7.075, 0.149): 0.001,  # on the lower stair, below its top
+              (7.075, 0.1501): 0.0,  # resting on it, under the profile (0.1549 m)
+              (7.0801, 0.1533): 0.0001,  # at the riser: a tenth of a millimetre in
+              (7.0849, 0.1533): 0.0049,  # nearer the riser than the top (6.7 mm up)
+              (7.085, 0.158): 0.002}  # over the riser's height: up to the top, 0.16 m
+    depth = bed.penetration(np.array(list(points)))
+    np.testing.assert_allclose(depth, list(points.values()), rtol=0, atol=1e-12)
