@@ -25,6 +25,8 @@ PROFILE = [[0.0, 0.0], [0.2, 0.0], [2.6, 0.12]]
 # still water and as cases/solitary_beach.toml does: with the laminar alone the shallow
 # water over the slope (2-4 spacings deep) carries 1.2-1.5 % of sqrt(g d) by 2-5 s at
 # 10 ppd (0.9 % in the same tank with a flat bed), 0.4-0.8 % with it (2026-12-16).
+# (The beach case also names Monaghan's wall force, physics.wall_repulsion; with it this
+# tank reads 1.49 % of sqrt(g d): not yet below the bar, docs/notebook.md.)
 PHYSICS = {"viscosity": "laminar+artificial"}
 
 
