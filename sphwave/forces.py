@@ -8,7 +8,7 @@ Fluid a, neighbour b (fluid or boundary):
     dv_a/dt   = -sum_b m_b (p_a/rho_a^2 + p_b/rho_b^2) grad_a W_ab + g (+ viscosity)
                 (+ the Lennard-Jones force from the boundary kinds that have it)
 Boundary a (dynamic boundary particles, Crespo et al. 2007): only drho_a/dt, from fluid b
-(with ModifiedDBC most wall densities are then reset from their ghost nodes: solver.py).
+(with ModifiedDBC most wall densities are then reset from their ghost nodes: physics/boundary.py).
 The effects come in one `Scheme` and the boundaries' rules in one `Solids` (scheme.py); each
 pair term lives in its effect's module and returns its accumulator untouched when the effect
 is None, so an effect the scene does not name is compiled out (jit.py).

@@ -33,14 +33,14 @@ from sphwave.physics.plate import ThinPlate, visible
 
 class Cloud(NamedTuple):
     """Particles sorted into the cells of `grid` (cell_start: ncells + 1) with their volume
-    m / rho; `order` maps the sorted index to the caller's index."""
+    m / rho; `order` maps the sorted index to the caller's index (None: the same)."""
 
     pos: np.ndarray
     vol: np.ndarray
     kind: np.ndarray
     cell_start: np.ndarray
     grid: CellGrid
-    order: np.ndarray
+    order: np.ndarray | None
 
     @classmethod
     def of_arrays(cls, pos, rho, mass, kind, grid: CellGrid) -> Cloud:
@@ -59,14 +59,14 @@ class Cloud(NamedTuple):
 
     @classmethod
     def of_solver(cls, solver) -> Cloud:
-        """The solver's particles, already sorted by its last `sort` (no copy of pos)."""
+        """The solver's particles, already sorted by its last `sort` (no copies)."""
         p = solver.particles
-        return cls(p.pos, p.mass / p.rho, p.kind, solver.cell_start, solver.grid,
-                   np.arange(p.n))
+        return cls(p.pos, p.mass / p.rho, p.kind, solver.cell_start, solver.grid, None)
 
     def sorted(self, values: np.ndarray) -> np.ndarray:
         """A per-particle field (in the caller's order) in the cloud's order."""
-        return np.ascontiguousarray(values[self.order], dtype=np.float64)
+        ordered = values if self.order is None else values[self.order]
+        return np.ascontiguousarray(ordered, dtype=np.float64)
 
 
 @njit(cache=True, inline="always")

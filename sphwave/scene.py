@@ -20,6 +20,8 @@ from typing import Any
 
 import tomli_w
 
+from sphwave.wavemaker import GoringPiston, ImpulsivePiston
+
 Parser = Callable[[str, Any], Any]
 
 
@@ -412,43 +414,43 @@ def _cross_check(s: Scene) -> None:
 
 
 def _piston_stroke(s: Scene) -> float:
-    """The piston's travel: Goring's S = sqrt(16 H h / 3) (wavemaker.py), or speed x time."""
+    """The piston's travel (wavemaker.py)."""
     w = s.wavemaker
     if w is None:
         return 0.0
     if w.kind == "impulsive":
-        return w.speed * w.duration
-    return math.sqrt(16.0 * w.height * s.domain.depth / 3.0)
+        return ImpulsivePiston(w.speed, w.duration).stroke
+    return GoringPiston(w.height, s.domain.depth, s.fluid.gravity, w.klambda).stroke
 
 
 def _check_bed(s: Scene) -> None:
     """A profile from the piston's foot (0, 0) to the end wall, x increasing, inside the
     flume, flat where the piston travels."""
     pts, d = s.bed.profile, s.domain
-    key = "bed.profile"
+    key, shown = "bed.profile", [list(p) for p in s.bed.profile]
     if pts[0] != (0.0, 0.0):
-        raise _invalid(key, [list(p) for p in pts],
+        raise _invalid(key, shown,
                        f"must start at the piston's foot, [0, 0], not {list(pts[0])}")
     for (x0, _), (x1, _) in zip(pts, pts[1:], strict=False):
         if not x1 > x0:
-            raise _invalid(key, [list(p) for p in pts],
+            raise _invalid(key, shown,
                            f"x must increase from vertex to vertex ({x0:g} then {x1:g})")
     if not math.isclose(pts[-1][0], d.length, rel_tol=1e-9):
-        raise _invalid(key, [list(p) for p in pts],
+        raise _invalid(key, shown,
                        f"must end at the end wall, x = domain.length ({d.length:g}), "
                        f"not x = {pts[-1][0]:g}")
     for x, z in pts:
         if not 0.0 <= z < d.height:
-            raise _invalid(key, [list(p) for p in pts],
+            raise _invalid(key, shown,
                            f"z = {z:g} at x = {x:g}: each z must be >= 0 and < domain.height "
                            f"({d.height:g})")
     flat = 2.0 * s.resolution.coefh * s.resolution.dp + _piston_stroke(s)
     if pts[1][1] != 0.0 or pts[1][0] < flat:
-        raise _invalid(key, [list(p) for p in pts],
+        raise _invalid(key, shown,
                        f"the first segment must be flat (z = 0) for at least the piston's "
                        f"stroke + 2h = {flat:.4g} m, where the piston travels")
     if s.plate is not None:
-        raise _invalid(key, [list(p) for p in pts],
+        raise _invalid(key, shown,
                        "a sloping bed with a [plate] is not supported; remove one of them")
 
 

@@ -26,10 +26,10 @@ reset removes the slow drift, not the fast repulsion. Two places keep the contin
     < `full`): there the ghost value copies the surface particles' density noise into the
     wall, which then pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h)
     at the wall-surface corners within 0.1 s when every wall took its ghost value);
-  - the piston and the bed within one kernel support of its stroke (solver.py): reset from
-    the fluid at the foot of the decelerating piston, which sits below hydrostatic, they let
-    fluid into the bed there (A at 10 ppd), where the dynamic boundary's piston, compressed
-    by its own push, holds it out.
+  - the piston and the bed within one kernel support of its stroke (Piston.dynamic_zone,
+    boundaries/walls.py): reset from the fluid at the foot of the decelerating piston,
+    which sits below hydrostatic, they let fluid into the bed there (A at 10 ppd), where
+    the dynamic boundary's piston, compressed by its own push, holds it out.
 The thin plate keeps its own ghost rows (physics/plate.py).
 """
 
