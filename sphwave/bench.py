@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import resource
 import sys
+import tempfile
 import time
 import tracemalloc
+
+import numba
 
 from sphwave.build import build_solver
 from sphwave.scene import apply_overrides, load_scene, scene_from_dict
@@ -21,12 +24,25 @@ from sphwave.scene import apply_overrides, load_scene, scene_from_dict
 STANDARD = {"name": "bench", "domain": {"length": 18.0}, "wavemaker": {"height": 0.024}}
 
 
+def threading_report() -> str:
+    """Numba's thread count and threading layer (the layer is known once a loop ran)."""
+    try:
+        layer = numba.threading_layer()
+    except ValueError:
+        layer = "not yet chosen"
+    return f"{numba.get_num_threads()} Numba threads, threading layer {layer}"
+
+
 def run_benchmark(dps: list[float], steps: int, case: str | None = None,
-                  overrides: list[str] | tuple = ()) -> list[dict]:
+                  overrides: list[str] | tuple = (), profile: bool = False) -> list[dict]:
     coarse = _scene(case, [*overrides, "resolution.dp=0.05"])
     warm = build_solver(coarse)
     for _ in range(min(coarse.physics.filter_every, steps) + 2):  # compile first, so that
         warm.step()  # neither timing nor memory counts it
+    print(f"sphwave bench: {threading_report()}", flush=True)
+    if profile:
+        return [profile_run(_scene(case, [*overrides, f"resolution.dp={dp}"]), steps)
+                for dp in dps]
     results = []
     for dp in dps:
         scene = _scene(case, [*overrides, f"resolution.dp={dp}"])
@@ -43,13 +59,33 @@ def run_benchmark(dps: list[float], steps: int, case: str | None = None,
         n = solver.particles.n
         row = {"dp": dp, "particles": n, "steps": steps, "wall_s": wall,
                "particle_steps_per_s": n * steps / wall, "peak_array_MiB": peak / 2**20,
-               "peak_rss_MiB": rss}
+               "peak_rss_MiB": rss, "bytes_per_particle": peak / n, "sorts": solver.sorts}
         results.append(row)
         print(f"dp = {dp:g} m: {n} particles, {steps} steps in {wall:.2f} s -> "
-              f"{row['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s; peak memory: "
-              f"arrays {row['peak_array_MiB']:.1f} MiB, process RSS {rss:.0f} MiB",
+              f"{row['particle_steps_per_s'] / 1e6:.2f} M particle-steps/s "
+              f"({1e9 * wall / (n * steps):.0f} ns per particle-step, {solver.sorts} sorts); "
+              f"peak memory: arrays {row['peak_array_MiB']:.1f} MiB "
+              f"({row['bytes_per_particle']:.0f} B per particle), process RSS {rss:.0f} MiB",
               file=sys.stdout, flush=True)
     return results
+
+
+def profile_run(scene, steps: int) -> dict:
+    """`steps` steps of the scene as `sphwave run` makes them; prints the phase table."""
+    from sphwave.profiling import phase_table, profile_phases
+    from sphwave.run import make_simulation
+
+    with tempfile.TemporaryDirectory() as out:
+        sim = make_simulation(scene, out, max_steps=steps, progress=False)
+        times = profile_phases(sim)
+        sim.run()
+    n = sim.solver.particles.n
+    print(f"dp = {scene.resolution.dp:g} m: {n} particles, {sim.steps} steps to t = "
+          f"{sim.t:.4g} s in {sim.wall_time:.2f} s "
+          f"({sim.particle_steps_per_second / 1e6:.2f} M particle-steps/s, "
+          f"{sim.solver.sorts} sorts)\n{phase_table(times, sim.wall_time)}", flush=True)
+    return {"dp": scene.resolution.dp, "particles": n, "steps": sim.steps,
+            "wall_s": sim.wall_time, "phases": dict(times.total)}
 
 
 def _scene(case: str | None, overrides: list[str]):

@@ -39,7 +39,7 @@ def _run(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     from sphwave.bench import run_benchmark
 
-    run_benchmark(args.dp, args.steps, args.case, args.overrides)
+    run_benchmark(args.dp, args.steps, args.case, args.overrides, profile=args.profile)
     return 0
 
 
@@ -144,6 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="scene (default: the seed's flume trimmed to 18 m, piston running)")
     bench.add_argument("--dp", type=float, nargs="+", default=[0.02, 0.01])
     bench.add_argument("--steps", type=int, default=200)
+    bench.add_argument("--profile", action="store_true",
+                       help="time per phase of a full run (callbacks and output included)")
     bench.add_argument("overrides", nargs="*", help="scene overrides")
     bench.set_defaults(func=_bench)
 
@@ -169,11 +171,12 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("-o", "--output", help="image or movie file")
     render.add_argument("--xlim", type=float, nargs=2, metavar=("X0", "X1"), help="zoom (m)")
     render.set_defaults(func=_render)
-    _add_analysis_commands(sub)
+    study = _add_analysis_commands(sub)
+    _add_threads(run, bench, study)
     return parser
 
 
-def _add_analysis_commands(sub) -> None:
+def _add_analysis_commands(sub) -> argparse.ArgumentParser:
     validate = sub.add_parser("validate", help="compare a run's gauges with solitary theory")
     validate.add_argument("outdir", help="a run's output directory")
     validate.set_defaults(func=_validate)
@@ -190,6 +193,23 @@ def _add_analysis_commands(sub) -> None:
     study.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
     study.add_argument("--quiet", "-q", action="store_true")
     study.set_defaults(func=_study)
+    return study
+
+
+def _add_threads(*parsers) -> None:
+    for p in parsers:
+        p.add_argument("--threads", type=int, default=None,
+                       help="Numba threads (default: NUMBA_NUM_THREADS or all cores)")
+
+
+def _set_threads(n: int) -> None:
+    import numba
+
+    most = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= n <= most:
+        raise SceneError(f"--threads = {n}: must be between 1 and {most} (the cores Numba "
+                         "was started with; set NUMBA_NUM_THREADS for more)")
+    numba.set_num_threads(n)
 
 
 _OVERRIDE = re.compile(r"^[A-Za-z_]\w*(\.\w+)+=")
@@ -207,6 +227,8 @@ def main(argv: list[str] | None = None) -> int:
     if overrides:
         args.overrides = [*args.overrides, *overrides]
     try:
+        if getattr(args, "threads", None) is not None:
+            _set_threads(args.threads)
         return args.func(args)
     except SceneError as err:
         print(f"sphwave: error: {err}", file=sys.stderr)

@@ -12,6 +12,16 @@ Boundary a (dynamic boundary particles, Crespo et al. 2007): only drho_a/dt, fro
 The effects come in one `Scheme` and the boundaries' rules in one `Solids` (scheme.py); each
 pair term lives in its effect's module and returns its accumulator untouched when the effect
 is None, so an effect the scene does not name is compiled out (jit.py).
+
+How it is made fast (measured in docs/notebook.md, 2026-12-16): the loop runs over a pair
+list with a skin (neighbors.PairList), which the solver rebuilds, with the cell sort, only
+when some particle has moved half the skin: in a wave run that is every few hundred steps
+instead of every step. What depends on one particle only (p/rho^2, the volume, whether it is
+fluid, whether it repels, which zones of a thin plate see it) is computed once per evaluation
+into flat arrays (`PairData`), so that a pair costs no test by kind and the plate's
+visibility a shift and a mask; the kernel is exactly 0 beyond its support (the skin's pairs
+add nothing). The time-step rule's largest viscous rate is only tracked at the end of a step
+(`visc_rate`), where the time step reads it.
 """
 
 from __future__ import annotations
@@ -21,12 +31,12 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from sphwave.jit import FASTMATH
+from sphwave.jit import FASTMATH, pair_term
 from sphwave.kernels import Kernel, kernel_dwdr_over_r
-from sphwave.neighbors import Neighbours, row_range
+from sphwave.neighbors import PairList
 from sphwave.particles import FLUID
 from sphwave.physics.diffusion import molteni_colagrossi_term
-from sphwave.physics.plate import visible
+from sphwave.physics.plate import seen_from, seen_weight, zone
 from sphwave.physics.repulsion import repulsion_term
 from sphwave.physics.viscosity import artificial_term, laminar_term
 from sphwave.physics.xsph import xsph_term
@@ -43,92 +53,171 @@ class Rates(NamedTuple):
     visc_rate: np.ndarray
 
 
-def compute_rates(pos, vel, rho, press, mass, kind, nbrs: Neighbours, kern: Kernel,
-                  scheme: Scheme, solids: Solids, out: Rates) -> None:
-    """Fill `out` with the rates of every particle (see the module docstring). The compiled
-    loop takes the scheme's and the solids' members one by one: a Numba `prange` loop cannot
-    take a tuple of tuples (jit.py)."""
-    _pair_loop(pos, vel, rho, press, mass, kind, *nbrs, kern, scheme.gravity, scheme.laminar,
-               scheme.artificial, scheme.diffusion, scheme.xsph, scheme.repulsion, solids.plate,
-               *out)
+class PairData(NamedTuple):
+    """Per-particle values the pair loop reads, one flat array each (structure of arrays):
+    position and velocity components, rho, p/rho^2, mass, volume m/rho, fluid (1.0 or 0.0),
+    repels (1.0 for a kind with the Lennard-Jones force), and for a thin plate each
+    particle's zone and the zones that see it (physics/plate.py)."""
+
+    x: np.ndarray
+    z: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    rho: np.ndarray
+    p_rho2: np.ndarray
+    m: np.ndarray
+    vol: np.ndarray
+    fluid: np.ndarray
+    repels: np.ndarray
+    zone: np.ndarray
+    seen: np.ndarray
+
+    @staticmethod
+    def empty(n: int) -> PairData:
+        f = [np.empty(n) for _ in range(10)]
+        return PairData(*f, np.zeros(n, dtype=np.int32), np.zeros(n, dtype=np.int32))
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH)
-def _pair_loop(pos, vel, rho, press, mass, kind, cell, cell_start, nx, nz, kern: Kernel,
-               gravity, laminar, artificial, diffusion, xsph, repulsion, plate, acc, drho,
-               xsph_vel, visc_rate):
-    n = pos.shape[0]
-    h = kern.h
-    supp2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
-    for a in prange(n):
-        xa = pos[a, 0]
-        za = pos[a, 1]
-        ua = vel[a, 0]
-        wa = vel[a, 1]
-        rho_a = rho[a]
-        pa_r2 = press[a] / (rho_a * rho_a)
-        fluid_a = kind[a] == FLUID
-        ax = 0.0
-        az = 0.0
-        dr = 0.0
-        xu = 0.0
-        xw = 0.0
-        vmax = 0.0
-        for drow in range(-1, 2):
-            lo, hi = row_range(cell_start, cell[a], drow, nx, nz)
-            for b in range(lo, hi):
-                if b == a:
-                    continue
-                fluid_b = kind[b] == FLUID
-                if not fluid_a and not fluid_b:
-                    continue
-                dx = xa - pos[b, 0]
-                dz = za - pos[b, 1]
-                r2 = dx * dx + dz * dz
-                if r2 >= supp2:
-                    continue
-                if fluid_a:
-                    if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
-                        continue
-                elif not visible(plate, pos[b, 0], pos[b, 1], xa, za, kind[a]):
-                    continue
-                r = np.sqrt(r2)
-                f = kernel_dwdr_over_r(kern, r)
-                gx = f * dx
-                gz = f * dz
-                du = ua - vel[b, 0]
-                dw = wa - vel[b, 1]
-                mb = mass[b]
-                dr += mb * (du * gx + dw * gz)
-                if not fluid_a:
-                    continue
-                rho_b = rho[b]
-                r2eta = r2 + eta2
-                v_dot_r = du * dx + dw * dz
-                vr = abs(h * v_dot_r / r2eta)
-                if vr > vmax:
-                    vmax = vr
-                pf = -mb * (pa_r2 + press[b] / (rho_b * rho_b))
-                pf += artificial_term(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
-                ax += pf * gx
-                az += pf * gz
-                ax, az = repulsion_term(repulsion, ax, az, kind[b], r2, dx, dz)
-                ax, az = laminar_term(laminar, ax, az, mb, rho_a, rho_b,
-                                      dx * gx + dz * gz, r2eta, du, dw)
-                if fluid_b:
-                    dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, mb / rho_b,
-                                                  dx * gx + dz * gz, r2eta)
-                    xu, xw = xsph_term(xsph, xu, xw, mb, rho_a, rho_b, kern, r, du, dw)
-        drho[a] = dr
-        visc_rate[a] = vmax
-        if fluid_a:
+def compute_rates(pos, vel, rho, press, mass, kind, pairs: PairList, kern: Kernel,
+                  scheme: Scheme, solids: Solids, out: Rates, work: PairData | None = None,
+                  visc_rate: bool = True) -> None:
+    """Fill `out` with the rates of every particle (see the module docstring) over the pair
+    list `pairs` (neighbors.build_pairs); `work` is scratch space (allocated when not
+    given). With `visc_rate` False, out.visc_rate is left as it is: the time step needs it
+    only at the end of a step, and without that max-reduction the loop vectorises. The
+    compiled loops take the scheme's and the solids' members one by one: a Numba
+    `prange` loop cannot take a tuple of tuples (jit.py)."""
+    if work is None or work.x.shape[0] != pos.shape[0]:
+        work = PairData.empty(pos.shape[0])
+    repels = 0 if scheme.repulsion is None else scheme.repulsion.kinds
+    _pack(pos, vel, rho, press, mass, kind, solids.plate, repels, *work)
+    _pair_loop(*work, *pairs, kern, scheme.gravity, scheme.laminar, scheme.artificial,
+               scheme.diffusion, scheme.xsph, scheme.repulsion, solids.plate, out.acc, out.drho,
+               out.xsph, out.visc_rate if visc_rate else None)
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+def _pack(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_rho2, m, vol,
+          fluid, rep, zone_, seen):
+    for i in prange(pos.shape[0]):
+        x[i] = pos[i, 0]
+        z[i] = pos[i, 1]
+        u[i] = vel[i, 0]
+        w[i] = vel[i, 1]
+        rho_[i] = rho[i]
+        p_rho2[i] = press[i] / (rho[i] * rho[i])
+        m[i] = mass[i]
+        vol[i] = mass[i] / rho[i]
+        fluid[i] = 1.0 if kind[i] == FLUID else 0.0
+        rep[i] = 1.0 if (repels >> kind[i]) & 1 == 1 else 0.0
+        if plate is not None:
+            zone_[i] = zone(plate, x[i], z[i]) if kind[i] == FLUID else 0
+            seen[i] = seen_from(plate, x[i], z[i], kind[i])
+
+
+@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
+               kern: Kernel, gravity, laminar, artificial, diffusion, xsph, repulsion, plate,
+               acc, drho, xsph_vel, visc_rate):
+    for a in prange(x.shape[0]):
+        lo = start[a]
+        hi = start[a + 1]
+        if fluid[a] == 1.0:
+            ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:hi], x, z, u, w, rho, p_rho2, m,
+                                                   vol, fluid, rep, zone_, seen, kern, laminar,
+                                                   artificial, diffusion, xsph, repulsion,
+                                                   plate, visc_rate)
             acc[a, 0] = ax
             acc[a, 1] = az - gravity
             xsph_vel[a, 0] = xu
             xsph_vel[a, 1] = xw
         else:
+            dr = _boundary_sum(a, nbr[lo:hi], x, z, u, w, m, zone_, seen, kern, plate)
+            vmax = 0.0
             acc[a, 0] = 0.0
             acc[a, 1] = 0.0
             xsph_vel[a, 0] = 0.0
             xsph_vel[a, 1] = 0.0
+        drho[a] = dr
+        if visc_rate is not None:
+            visc_rate[a] = vmax
+
+
+@pair_term
+def _larger_rate(track, vmax: float, rate: float, counts: bool) -> float:
+    """max(vmax, |rate|) for a pair within the support that a sees; vmax untouched when the
+    rate is not tracked (None)."""
+    if track is None:
+        return vmax
+    return max(vmax, abs(rate) if counts else 0.0)
+
+
+@njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
+def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, kern, laminar,
+                artificial, diffusion, xsph, repulsion, plate, track):
+    """Momentum, continuity and XSPH sums of fluid particle a over its partners `near` that it
+    sees (all, without a thin plate), and the largest viscous rate (the time-step rule's s_a)
+    over those within the support. Beyond it (the list's skin) every term is exactly 0."""
+    h = kern.h
+    supp2 = 4.0 * h * h
+    eta2 = 0.01 * h * h
+    zone_a = zone_[a]
+    xa = x[a]
+    za = z[a]
+    ua = u[a]
+    wa = w[a]
+    rho_a = rho[a]
+    pa = p_rho2[a]
+    ax = 0.0
+    az = 0.0
+    dr = 0.0
+    xu = 0.0
+    xw = 0.0
+    vmax = 0.0
+    for b in near:
+        dx = xa - x[b]
+        dz = za - z[b]
+        r2 = dx * dx + dz * dz
+        r = np.sqrt(r2)
+        see = seen_weight(plate, seen[b], zone_a)
+        f = kernel_dwdr_over_r(kern, r) * see
+        gx = f * dx
+        gz = f * dz
+        du = ua - u[b]
+        dw = wa - w[b]
+        mb = m[b]
+        rho_b = rho[b]
+        r_dot_gw = dx * gx + dz * gz
+        r2eta = r2 + eta2
+        v_dot_r = du * dx + dw * dz
+        dr += mb * (du * gx + dw * gz)
+        vmax = _larger_rate(track, vmax, h * v_dot_r / r2eta, r2 < supp2 and see == 1.0)
+        pf = -mb * (pa + p_rho2[b])
+        pf += artificial_term(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
+        ax += pf * gx
+        az += pf * gz
+        ax, az = repulsion_term(repulsion, ax, az, rep[b] * see, r2, dx, dz)
+        ax, az = laminar_term(laminar, ax, az, mb, rho_a, rho_b, r_dot_gw, r2eta, du, dw)
+        fb = fluid[b]
+        dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, vol[b] * fb, r_dot_gw, r2eta)
+        xu, xw = xsph_term(xsph, xu, xw, mb * fb * see, rho_a, rho_b, kern, r, du, dw)
+    return ax, az, dr, xu, xw, vmax
+
+
+@njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
+def _boundary_sum(a, near, x, z, u, w, m, zone_, seen, kern, plate):
+    """drho_a/dt of boundary particle a from the fluid partners `near` that see it (Crespo et
+    al. 2007)."""
+    seen_a = seen[a]
+    xa = x[a]
+    za = z[a]
+    ua = u[a]
+    wa = w[a]
+    dr = 0.0
+    for b in near:
+        dx = xa - x[b]
+        dz = za - z[b]
+        f = kernel_dwdr_over_r(kern, np.sqrt(dx * dx + dz * dz)) * seen_weight(plate, seen_a,
+                                                                                zone_[b])
+        dr += m[b] * f * ((ua - u[b]) * dx + (wa - w[b]) * dz)
+    return dr

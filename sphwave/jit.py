@@ -22,5 +22,5 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 # a pair term: not inlined at Numba's level (inlining there happens before the None branch
 # is pruned), inlined by LLVM, which sees a small leaf function
-pair_term = njit(cache=True, fastmath=FASTMATH)
+pair_term = njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 

@@ -37,34 +37,34 @@ def make_kernel(name: str, h: float) -> Kernel:
     return Kernel(WENDLAND, h, 7.0 / (4.0 * math.pi * h * h))
 
 
-@njit(cache=True, inline="always")
+# Both functions are branch-free in q (both polynomial pieces computed, one selected, and
+# (2 - q) clamped at 0 so that beyond the support the value is exactly 0): the pair loop then
+# runs over whole cell ranges without a test per pair, which LLVM vectorises.
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_w(kern: Kernel, r: float) -> float:
-    """W(r, h)."""
+    """W(r, h); 0 for r >= 2h."""
     q = r / kern.h
-    if q >= 2.0:
-        return 0.0
     if kern.kind == CUBIC:
-        if q < 1.0:
-            return kern.alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
-        t = 2.0 - q
-        return kern.alpha * 0.25 * t * t * t
-    t = 1.0 - 0.5 * q
+        t = max(2.0 - q, 0.0)
+        inner = 1.0 - 1.5 * q * q + 0.75 * q * q * q
+        outer = 0.25 * t * t * t
+        return kern.alpha * (inner if q < 1.0 else outer)
+    t = max(1.0 - 0.5 * q, 0.0)
     return kern.alpha * t * t * t * t * (2.0 * q + 1.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def kernel_dwdr_over_r(kern: Kernel, r: float) -> float:
-    """(dW/dr) / r, so that grad_a W_ab = (r_a - r_b) * this. Finite as r -> 0."""
+    """(dW/dr) / r, so that grad_a W_ab = (r_a - r_b) * this. Finite as r -> 0; 0 for
+    r >= 2h."""
     q = r / kern.h
-    if q >= 2.0:
-        return 0.0
     h2 = kern.h * kern.h
     if kern.kind == CUBIC:
-        if q < 1.0:
-            # d/dq f = -3q + 9/4 q^2  ->  /(q h^2)
-            return kern.alpha * (-3.0 + 2.25 * q) / h2
-        t = 2.0 - q
-        return -kern.alpha * 0.75 * t * t / (q * h2)
-    # d/dq f = -5 q (1 - q/2)^3
-    t = 1.0 - 0.5 * q
+        t = max(2.0 - q, 0.0)
+        inner = -3.0 + 2.25 * q  # d/dq f = -3q + 9/4 q^2, over q h^2
+        outer = -0.75 * t * t / max(q, 1.0)  # (max: q < 1 takes `inner`; no 1/0 to select)
+        return kern.alpha * (inner if q < 1.0 else outer) / h2
+    t = max(1.0 - 0.5 * q, 0.0)  # d/dq f = -5 q (1 - q/2)^3
     return -kern.alpha * 5.0 * t * t * t / h2

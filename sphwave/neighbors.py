@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 class CellGrid(NamedTuple):
@@ -84,3 +84,62 @@ def row_range(cell_start: np.ndarray, cell: int, drow: int, nx: int, nz: int) ->
     lo = row * nx + max(col - 1, 0)
     hi = row * nx + min(col + 1, nx - 1)
     return cell_start[lo], cell_start[hi + 1]
+
+
+class PairList(NamedTuple):
+    """Every particle's interaction partners (a Verlet list, Verlet 1967): those of particle a
+    are nbr[start[a]:start[a + 1]]. Built with a reach of 2h + skin, it stays complete for
+    the 2h support while no particle has moved more than skin / 2 since (Solver.rates)."""
+
+    start: np.ndarray  # (n + 1) int64
+    nbr: np.ndarray  # int32
+
+
+@njit(cache=True, parallel=True)
+def build_pairs(pos: np.ndarray, fluid: np.ndarray, nbrs: Neighbours, reach: float) -> PairList:
+    """The pair list of sorted particles: for a fluid particle every other particle within
+    `reach`, for a boundary particle the fluid ones (boundaries take density from the fluid
+    only). Two passes, count then fill, each parallel over particles."""
+    n = pos.shape[0]
+    reach2 = reach * reach
+    count = np.zeros(n + 1, dtype=np.int64)
+    nothing = np.empty(0, dtype=np.int32)
+    for a in prange(n):
+        count[a + 1] = _partners(a, pos, fluid, nbrs, reach2, nothing, 0)
+    start = np.cumsum(count)
+    nbr = np.empty(start[n], dtype=np.int32)
+    for a in prange(n):
+        _partners(a, pos, fluid, nbrs, reach2, nbr, start[a])
+    return PairList(start, nbr)
+
+
+@njit(cache=True, inline="always")
+def _partners(a, pos, fluid, nbrs, reach2, out, at):
+    """Count a's partners, writing them from out[at] when out is not empty."""
+    write = out.shape[0] > 0
+    k = 0
+    xa = pos[a, 0]
+    za = pos[a, 1]
+    for drow in range(-1, 2):
+        lo, hi = row_range(nbrs.cell_start, nbrs.cell[a], drow, nbrs.nx, nbrs.nz)
+        for b in range(lo, hi):
+            dx = xa - pos[b, 0]
+            dz = za - pos[b, 1]
+            if dx * dx + dz * dz < reach2 and b != a and (fluid[a] or fluid[b]):
+                if write:
+                    out[at + k] = b
+                k += 1
+    return k
+
+
+@njit(cache=True, parallel=True)
+def moved_beyond(pos: np.ndarray, since: np.ndarray, distance: float) -> bool:
+    """Whether any particle is further than `distance` from where it was (`since`)."""
+    d2 = distance * distance
+    far = 0
+    for i in prange(pos.shape[0]):
+        dx = pos[i, 0] - since[i, 0]
+        dz = pos[i, 1] - since[i, 1]
+        if dx * dx + dz * dz > d2:
+            far += 1
+    return far > 0

@@ -8,22 +8,30 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphwave.boundaries import Piston
-from sphwave.forces import Rates, compute_rates
+from sphwave.forces import PairData, Rates, compute_rates
 from sphwave.geometry import Flume
 from sphwave.integrate import close_density, corrector, predictor, stable_dt
 from sphwave.kernels import Kernel
-from sphwave.neighbors import CellGrid, Neighbours, cell_of_particles, counting_sort, make_grid
-from sphwave.particles import Particles
+from sphwave.neighbors import (
+    CellGrid,
+    Neighbours,
+    build_pairs,
+    cell_of_particles,
+    counting_sort,
+    make_grid,
+    moved_beyond,
+)
+from sphwave.particles import FLUID, Particles
 from sphwave.physics.boundary import ModifiedDBC, wall_density
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
 from sphwave.scheme import Scheme, Solids
 
 
-def flume_grid(pos: np.ndarray, flume: Flume, h: float) -> CellGrid:
-    """The cell grid of a run: cells of 2h over the particles at t = 0, the piston's stroke
-    and half the flume's height above it (for splashes)."""
-    reach = 2.0 * h
+def flume_grid(pos: np.ndarray, flume: Flume, h: float, skin: float = 0.0) -> CellGrid:
+    """The cell grid of a run: cells of 2h + skin over the particles at t = 0, the piston's
+    stroke and half the flume's height above it (for splashes)."""
+    reach = 2.0 * h + skin
     lo = pos.min(axis=0) - reach
     hi = pos.max(axis=0) + reach
     return make_grid(lo[0], hi[0] + flume.piston.stroke, lo[1],
@@ -42,16 +50,20 @@ class Solver:
     solids: Solids
     cfl: float
     density_update: str = "verlet"  # or "midpoint", the seed's Eq. 12 (integrate.py)
+    skin: float = 0.1  # of h: the pair list's reach beyond the support (neighbors.PairList)
     t: float = 0.0
     steps: int = 0
     dt: float = 0.0
+    sorts: int = 0
 
     def __post_init__(self) -> None:
         p = self.particles
-        self.grid: CellGrid = flume_grid(p.pos, self.flume, self.kernel.h)
+        self._skin = self.skin * self.kernel.h
+        self.grid: CellGrid = flume_grid(p.pos, self.flume, self.kernel.h, self._skin)
         n = p.n
         self.press = np.empty(n)
         self.out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
+        self._work = PairData.empty(n)
         self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
@@ -89,17 +101,31 @@ class Solver:
         return self.piston.position(self.t)
 
     def sort(self) -> None:
-        """Counting-sort the particles into cells (and reorder every array to match)."""
-        cells = cell_of_particles(self.particles.pos, self.grid)
-        order, self.cell_start = counting_sort(cells, self.grid.ncells)
-        self.particles.reorder(order)
-        self.cell = cells[order]
-
-    def rates(self) -> None:
+        """Counting-sort the particles into cells (and reorder every array to match), and
+        list every particle's partners within 2h + skin (neighbors.build_pairs)."""
         p = self.particles
+        cells = cell_of_particles(p.pos, self.grid)
+        order, self.cell_start = counting_sort(cells, self.grid.ncells)
+        p.reorder(order)
+        for name in ("_pos_n", "_vel_n", "_rho_n"):  # a sort may come in mid-step
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
+        self.cell = cells[order]
+        self.pairs = build_pairs(p.pos, p.kind == FLUID, self.neighbours,
+                                 2.0 * self.kernel.h + self._skin)
+        self._pos_sorted = p.pos.copy()
+        self.sorts += 1
+
+    def rates(self, visc_rate: bool = True) -> None:
+        """Pressures and rates at the particles' present state. First re-sorts when some
+        particle has moved half the skin since the last sort, so that the cell list and the
+        pair list stay complete for the 2h support (the skin's budget: each of two particles
+        may have moved skin / 2 towards the other)."""
+        p = self.particles
+        if moved_beyond(p.pos, self._pos_sorted, 0.5 * self._skin):
+            self.sort()
         tait_pressure(self.eos, p.rho, self.press)
-        compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.neighbours,
-                      self.kernel, self.scheme, self.solids, self.out)
+        compute_rates(p.pos, p.vel, p.rho, self.press, p.mass, p.kind, self.pairs,
+                      self.kernel, self.scheme, self.solids, self.out, self._work, visc_rate)
 
     def filter_density(self) -> None:
         p, f = self.particles, self.scheme.density_filter
@@ -138,21 +164,31 @@ class Solver:
             self.rates()
         if dt is None:
             dt = self.stable_dt()
-        p, r, s = self.particles, self.out, self.solids.floor
         midpoint = self.density_update == "midpoint"
-        predictor(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, s, self._pos_n,
-                  self._vel_n, self._rho_n)
+        self.predict(dt)
         self.move_boundaries(self.t + 0.5 * dt)
-        self.rates()
-        corrector(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, s, self._pos_n,
-                  self._vel_n, self._rho_n, midpoint)
+        self.rates(visc_rate=False)  # the time step takes it from the rates at n + 1
+        self.correct(dt, midpoint)
         self.t += dt
         self.steps += 1
         self.dt = dt
         self.move_boundaries(self.t)
-        self.sort()
         self.rates()
         if not midpoint:
-            close_density(p.rho, p.kind, r.drho, dt, s)
-            tait_pressure(self.eos, p.rho, self.press)  # outputs see the pressure at n + 1
+            self.close_density(dt)
         return dt
+
+    def predict(self, dt: float) -> None:
+        p, r = self.particles, self.out
+        predictor(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, self.solids.floor,
+                  self._pos_n, self._vel_n, self._rho_n)
+
+    def correct(self, dt: float, midpoint: bool) -> None:
+        p, r = self.particles, self.out
+        corrector(p.pos, p.vel, p.rho, p.kind, r.acc, r.drho, r.xsph, dt, self.solids.floor,
+                  self._pos_n, self._vel_n, self._rho_n, midpoint)
+
+    def close_density(self, dt: float) -> None:
+        p = self.particles
+        close_density(p.rho, p.kind, self.out.drho, dt, self.solids.floor)
+        tait_pressure(self.eos, p.rho, self.press)  # outputs see the pressure at n + 1

@@ -10,7 +10,13 @@ import pytest
 
 from sphwave.forces import Rates, compute_rates
 from sphwave.kernels import make_kernel
-from sphwave.neighbors import Neighbours, cell_of_particles, counting_sort, make_grid
+from sphwave.neighbors import (
+    Neighbours,
+    build_pairs,
+    cell_of_particles,
+    counting_sort,
+    make_grid,
+)
 from sphwave.particles import FLUID
 from sphwave.physics.diffusion import MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
@@ -50,8 +56,9 @@ def rates(pos, vel, rho, mass, kern, laminar=None, artificial=None, diffusion=No
     acc, drho, xv, vr = np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n)
     args = [np.ascontiguousarray(a[order]) for a in (pos, vel, rho, press, mass, kind)]
     scheme = Scheme(gravity, laminar, artificial, diffusion, xsph)
-    compute_rates(*args, Neighbours(cells[order], start, grid.nx, grid.nz), kern, scheme,
-                  Solids(), Rates(acc, drho, xv, vr))
+    nbrs = Neighbours(cells[order], start, grid.nx, grid.nz)
+    pairs = build_pairs(args[0], args[5] == FLUID, nbrs, 2.0 * kern.h)
+    compute_rates(*args, pairs, kern, scheme, Solids(), Rates(acc, drho, xv, vr))
     back = np.empty(n, dtype=np.int64)
     back[order] = np.arange(n)
     return acc[back], drho[back], xv[back]

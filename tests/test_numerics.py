@@ -57,7 +57,7 @@ def _oscillator_solver(rates):
                              "time": {"density_update": "verlet"}})
     s = build_solver(scene)
 
-    def substitute():
+    def substitute(visc_rate: bool = True):
         fluid = s.particles.kind == FLUID
         acc, drho = rates(s)
         s.acc[:] = 0.0

@@ -42,20 +42,21 @@ def test_pvd_lists_every_vtu_with_its_time(run_dir):
 def test_vtu_ids_follow_each_particle_through_the_series(run_dir):
     """Every snapshot carries each particle's id once (a permutation of 0..n-1), and the
     same id is the same particle: between two snapshots 0.05 s apart no particle moves
-    further than the fastest speed allows (the solver re-sorts the particles every step, so
-    the order in the file alone would not follow them)."""
+    further than the fastest speed allows (the solver re-sorts the particles whenever one
+    has moved half its pair list's skin, so the order in the file alone does not follow
+    them)."""
     out, _ = run_dir
     snaps = [read_vtu(path) for _, path in read_pvd(out / "particles.pvd")]
     n = len(snaps[0].pid)
     for snap in snaps:
         assert np.array_equal(np.sort(snap.pid), np.arange(n))
-    by_id = by_order = 0.0
+    reordered = 0
     for a, b in zip(snaps, snaps[1:], strict=False):
         step = np.abs(b.pos[np.argsort(b.pid)] - a.pos[np.argsort(a.pid)]).max()
         vmax = max(np.abs(a.vel).max(), np.abs(b.vel).max())
         assert step <= 2.0 * vmax * (b.time - a.time) + 1e-12
-        by_id, by_order = max(by_id, step), max(by_order, np.abs(b.pos - a.pos).max())
-    assert by_order > 100.0 * by_id  # the order in the file alone does not follow them
+        reordered += not np.array_equal(a.pid, b.pid)
+    assert reordered > 0  # the order in the file changed: the ids are what follows them
 
 
 def test_timeseries_has_gauges_and_diagnostics_with_units(run_dir):

@@ -8,7 +8,7 @@ clamped at rho0 from below and, with ModifiedDBC, reset from ghost nodes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -83,6 +83,8 @@ class Piston(Wall):
 
     motion: GoringPiston | ImpulsivePiston | None = None
     held_at: float | None = None  # the position it is held at (None: it follows its motion)
+    # its particles' indices, for the kind array they were found in (a sort makes a new one)
+    _moving: tuple = field(default=(None, None), repr=False, compare=False)
     kinds = (MOVING,)
 
     def particles(self, lattice) -> list[Particles]:
@@ -115,7 +117,9 @@ class Piston(Wall):
         """Place the piston's particles at time t (nothing while held or without motion)."""
         if self.held_at is not None or self.motion is None:
             return
-        m = particles.kind == MOVING
+        if self._moving[0] is not particles.kind:  # re-sorted since they were found
+            self._moving = (particles.kind, np.flatnonzero(particles.kind == MOVING))
+        m = self._moving[1]
         particles.pos[m, 0] = particles.pos0[m, 0] + self.motion.position(t)
         particles.vel[m, 0] = self.motion.velocity(t)
 

@@ -44,5 +44,11 @@ class TaitEOS(NamedTuple):
 def tait_pressure(eos: TaitEOS, rho: np.ndarray, out: np.ndarray) -> None:
     b = eos.c0 * eos.c0 * eos.rho0 / eos.gamma
     inv = 1.0 / eos.rho0
-    for i in prange(rho.shape[0]):
-        out[i] = b * ((rho[i] * inv) ** eos.gamma - 1.0)
+    if eos.gamma == 7.0:  # the usual exponent by three products: pow() is 5x dearer
+        for i in prange(rho.shape[0]):
+            r = rho[i] * inv
+            r2 = r * r
+            out[i] = b * (r2 * r2 * r2 * r - 1.0)
+    else:
+        for i in prange(rho.shape[0]):
+            out[i] = b * ((rho[i] * inv) ** eos.gamma - 1.0)

@@ -40,6 +40,50 @@ class ThinPlate(NamedTuple):
     z_hi: float  # the bottom and top sets)
 
 
+# a point's zone: beside the plate (or no plate), over it and above its mid-plane, or below
+BESIDE, ABOVE, BELOW = 0, 1, 2
+ALL_ZONES = 0b111
+
+
+@pair_term
+def zone(plate: ThinPlate | None, x: float, z: float) -> int:
+    """Where a point (fluid particle or probe point) is relative to the thin plate."""
+    if plate is None or x < plate.x0 or x > plate.x1:
+        return BESIDE
+    return ABOVE if z > plate.zm else BELOW
+
+
+@pair_term
+def seen_from(plate: ThinPlate | None, x: float, z: float, kind: int) -> int:
+    """The zones from which a particle of `kind` at (x, z) is seen, bit z for zone z: the
+    rules above, decided once per particle so that a pair costs a shift and a mask."""
+    if plate is None:
+        return ALL_ZONES
+    if kind == PLATE_TOP or kind == PLATE_BOTTOM:
+        own = z >= plate.z_lo and z <= plate.z_hi
+        mine = 1 << (ABOVE if kind == PLATE_TOP else BELOW)  # each side sees only its set
+        if kind == PLATE_BOTTOM and own:
+            mine |= 1 << BESIDE  # beside an end: the plate's own rows, one copy
+        return mine
+    if kind != FLUID:
+        return ALL_ZONES
+    z_b = zone(plate, x, z)  # fluid over the plate is hidden from the other side's fluid
+    if z_b == ABOVE:
+        return ALL_ZONES & ~(1 << BELOW)
+    if z_b == BELOW:
+        return ALL_ZONES & ~(1 << ABOVE)
+    return ALL_ZONES
+
+
+@pair_term
+def seen_weight(plate: ThinPlate | None, seen_b: int, zone_a: int) -> float:
+    """1.0 where a particle seen from the zones `seen_b` is seen from zone `zone_a`, else 0.0
+    (the pair loop's factor); 1.0 without a thin plate."""
+    if plate is None:
+        return 1.0
+    return 1.0 if (seen_b >> zone_a) & 1 == 1 else 0.0
+
+
 @pair_term
 def visible(plate: ThinPlate | None, xa: float, za: float, xb: float, zb: float,
             kind_b: int) -> bool:
@@ -47,16 +91,4 @@ def visible(plate: ThinPlate | None, xa: float, za: float, xb: float, zb: float,
     always, when there is no thin plate (None)."""
     if plate is None:
         return True
-    over_a = xa >= plate.x0 and xa <= plate.x1
-    if kind_b == PLATE_TOP or kind_b == PLATE_BOTTOM:
-        own = zb >= plate.z_lo and zb <= plate.z_hi
-        if not over_a:  # beside an end: the plate's own rows, one copy whatever za
-            return own and kind_b == PLATE_BOTTOM
-        if (za > plate.zm) != (kind_b == PLATE_TOP):
-            return False  # each side sees only its own set
-        return True  # the plate itself, and the ghosts for the fluid hidden below (above)
-    if kind_b != FLUID:
-        return True
-    if (za - plate.zm) * (zb - plate.zm) >= 0.0:
-        return True
-    return not (over_a and xb >= plate.x0 and xb <= plate.x1)
+    return (seen_from(plate, xb, zb, kind_b) >> zone(plate, xa, za)) & 1 == 1

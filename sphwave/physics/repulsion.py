@@ -32,15 +32,15 @@ class LennardJonesRepulsion(NamedTuple):
 
 
 @pair_term
-def repulsion_term(rep: LennardJonesRepulsion | None, ax: float, az: float, kind_b: int,
+def repulsion_term(rep: LennardJonesRepulsion | None, ax: float, az: float, repels_b: float,
                    r2: float, dx: float, dz: float) -> tuple[float, float]:
-    """(ax, az) plus the force from particle b when its kind repels (factor * x_ab; zero at
-    and beyond r0)."""
-    if rep is None or (rep.kinds >> kind_b) & 1 != 1:
+    """(ax, az) plus the force from particle b when it repels (`repels_b` 1.0, from a kind in
+    `rep.kinds` that a sees; 0.0 otherwise): factor * x_ab, zero at and beyond r0."""
+    if rep is None:
         return ax, az
-    rf = 0.0
-    if r2 < rep.r0 * rep.r0:
-        q2 = rep.r0 * rep.r0 / r2
-        q4 = q2 * q2
-        rf = rep.d * (q4 * q4 * q4 - q4) / r2
+    r0sq = rep.r0 * rep.r0
+    q2 = r0sq / max(r2, 1e-12 * r0sq)  # (the max: no 1/0 for b = a, which never repels)
+    q4 = q2 * q2
+    rf = rep.d * (q4 * q4 * q4 - q4) / r2
+    rf = rf if r2 < r0sq and repels_b == 1.0 else 0.0
     return ax + rf * dx, az + rf * dz
