@@ -11,7 +11,7 @@ from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
 from sphwave.particles import Particles, kind_mask
 from sphwave.physics.boundary import ModifiedDBC
-from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.repulsion import LennardJonesRepulsion
@@ -35,18 +35,17 @@ def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
     visc = ph.viscosity
     laminar = LaminarViscosity(scene.fluid.nu) if "laminar" in visc else None
     artificial = MonaghanArtificialViscosity(ph.alpha, c0, h) if "artificial" in visc else None
-    diffusion = None
-    if ph.density_diffusion != "none":  # "fourtakas": the hydrostatic part is not diffused
-        slope = scene.fluid.rho0 * scene.fluid.gravity / c0**2
-        diffusion = MolteniColagrossi(ph.delta, h, c0,
-                                      slope if ph.density_diffusion == "fourtakas" else 0.0,
-                                      scene.fluid.rho0, scene.fluid.gamma)
+    diffusion = MolteniColagrossi(ph.delta, h, c0) if ph.density_diffusion != "none" else None
+    hydrostatic = None
+    if ph.density_diffusion == "fourtakas":  # the hydrostatic part is not diffused
+        hydrostatic = FourtakasCorrection(scene.fluid.rho0 * scene.fluid.gravity / c0**2,
+                                          scene.fluid.rho0, scene.fluid.gamma)
     xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
     dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
     walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every) if ph.boundary == "mdbc" else None
     return Scheme(scene.fluid.gravity, laminar, artificial, diffusion, xsph,
-                  density_filter=dfilter, walls=walls)
+                  density_filter=dfilter, walls=walls, hydrostatic=hydrostatic)
 
 
 def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:

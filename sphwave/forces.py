@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphwave.jit import FASTMATH, pair_term
-from sphwave.kernels import Kernel, kernel_dwdr_over_r
+from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
 from sphwave.neighbors import PairList
 from sphwave.particles import FLUID
 from sphwave.physics.diffusion import molteni_colagrossi_term
@@ -92,8 +92,8 @@ def compute_rates(pos, vel, rho, press, mass, kind, pairs: PairList, kern: Kerne
     repels = 0 if scheme.repulsion is None else scheme.repulsion.kinds
     _pack(pos, vel, rho, press, mass, kind, solids.plate, repels, *work)
     _pair_loop(*work, *pairs, kern, scheme.gravity, scheme.laminar, scheme.artificial,
-               scheme.diffusion, scheme.xsph, scheme.repulsion, solids.plate, out.acc, out.drho,
-               out.xsph, out.visc_rate if visc_rate else None)
+               scheme.diffusion, scheme.hydrostatic, scheme.xsph, scheme.repulsion,
+               solids.plate, out.acc, out.drho, out.xsph, out.visc_rate if visc_rate else None)
 
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
@@ -117,16 +117,16 @@ def _pack(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_r
 
 @njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
 def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
-               kern: Kernel, gravity, laminar, artificial, diffusion, xsph, repulsion, plate,
-               acc, drho, xsph_vel, visc_rate):
+               kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
+               repulsion, plate, acc, drho, xsph_vel, visc_rate):
     for a in prange(x.shape[0]):
         lo = start[a]
         hi = start[a + 1]
         if fluid[a] == 1.0:
             ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:hi], x, z, u, w, rho, p_rho2, m,
                                                    vol, fluid, rep, zone_, seen, kern, laminar,
-                                                   artificial, diffusion, xsph, repulsion,
-                                                   plate, visc_rate)
+                                                   artificial, diffusion, hydrostatic, xsph,
+                                                   repulsion, plate, visc_rate)
             acc[a, 0] = ax
             acc[a, 1] = az - gravity
             xsph_vel[a, 0] = xu
@@ -143,18 +143,31 @@ def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, 
             visc_rate[a] = vmax
 
 
+RATE_UNIT = 2.0**-40  # m/s: the viscous rate's resolution in its integer maximum
+RATE_MAX = 2.0**22  # m/s: larger rates (a blown-up run) count as this
+
+
 @pair_term
-def _larger_rate(track, vmax: float, rate: float, counts: bool) -> float:
-    """max(vmax, |rate|) for a pair within the support that a sees; vmax untouched when the
-    rate is not tracked (None)."""
+def _larger_rate(track, vmax: int, rate: float, counts: bool) -> int:
+    """max(vmax, |rate|) for a pair within the support that a sees, in whole RATE_UNITs
+    (rounded down, by less than 1e-12 m/s): an integer maximum vectorises, a floating-point
+    one (which must respect NaN) does not. vmax untouched when the rate is not tracked."""
     if track is None:
         return vmax
-    return max(vmax, abs(rate) if counts else 0.0)
+    return max(vmax, int(min(abs(rate), RATE_MAX) * (1.0 / RATE_UNIT)) if counts else 0)
+
+
+@pair_term
+def _xsph(xsph, xu, xw, mb, inv_rho_sum, kern, r, du, dw):
+    """The XSPH term, with the kernel's value computed only when the effect is named."""
+    if xsph is None:
+        return xu, xw
+    return xsph_term(xsph, xu, xw, mb, inv_rho_sum, kernel_w(kern, r), du, dw)
 
 
 @njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
 def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, kern, laminar,
-                artificial, diffusion, xsph, repulsion, plate, track):
+                artificial, diffusion, hydrostatic, xsph, repulsion, plate, track):
     """Momentum, continuity and XSPH sums of fluid particle a over its partners `near` that it
     sees (all, without a thin plate), and the largest viscous rate (the time-step rule's s_a)
     over those within the support. Beyond it (the list's skin) every term is exactly 0."""
@@ -173,8 +186,9 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
     dr = 0.0
     xu = 0.0
     xw = 0.0
-    vmax = 0.0
-    for b in near:
+    vmax = 0  # in units of RATE_UNIT (_larger_rate)
+    for j in range(near.shape[0]):  # an index loop: LLVM vectorises it, not an iterator
+        b = near[j]
         dx = xa - x[b]
         dz = za - z[b]
         r2 = dx * dx + dz * dz
@@ -189,19 +203,25 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
         rho_b = rho[b]
         r_dot_gw = dx * gx + dz * gz
         r2eta = r2 + eta2
+        rho_sum = rho_a + rho_b
+        shared = 1.0 / (rho_sum * r2eta)  # one division for the two reciprocals
+        inv_r2eta = rho_sum * shared
+        inv_rho_sum = r2eta * shared
         v_dot_r = du * dx + dw * dz
-        dr += mb * (du * gx + dw * gz)
-        vmax = _larger_rate(track, vmax, h * v_dot_r / r2eta, r2 < supp2 and see == 1.0)
+        vmax = _larger_rate(track, vmax, h * v_dot_r * inv_r2eta, r2 < supp2 and see == 1.0)
         pf = -mb * (pa + p_rho2[b])
-        pf += artificial_term(artificial, mb, rho_a, rho_b, v_dot_r, r2eta)
-        ax += pf * gx
-        az += pf * gz
-        ax, az = repulsion_term(repulsion, ax, az, rep[b] * see, r2, dx, dz)
-        ax, az = laminar_term(laminar, ax, az, mb, rho_a, rho_b, r_dot_gw, r2eta, du, dw)
+        pf += artificial_term(artificial, mb, inv_rho_sum, v_dot_r, inv_r2eta)
+        # each term from 0, then one add per accumulator: the sums' dependency chains, not
+        # the arithmetic, bound this loop (a chain of adds into ax waited on each other)
+        rx, rz = repulsion_term(repulsion, 0.0, 0.0, rep[b] * see, r2, dx, dz)
+        lx, lz = laminar_term(laminar, 0.0, 0.0, mb, inv_rho_sum, r_dot_gw, inv_r2eta, du, dw)
+        ax += pf * gx + rx + lx
+        az += pf * gz + rz + lz
         fb = fluid[b]
-        dr += molteni_colagrossi_term(diffusion, rho_a, rho_b, dz, vol[b] * fb, r_dot_gw, r2eta)
-        xu, xw = xsph_term(xsph, xu, xw, mb * fb * see, rho_a, rho_b, kern, r, du, dw)
-    return ax, az, dr, xu, xw, vmax
+        dr += mb * (du * gx + dw * gz) + molteni_colagrossi_term(
+            diffusion, hydrostatic, rho_a, rho_b, dz, vol[b] * fb, r_dot_gw, inv_r2eta)
+        xu, xw = _xsph(xsph, xu, xw, mb * fb * see, inv_rho_sum, kern, r, du, dw)
+    return ax, az, dr, xu, xw, vmax * RATE_UNIT
 
 
 @njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
@@ -214,7 +234,8 @@ def _boundary_sum(a, near, x, z, u, w, m, zone_, seen, kern, plate):
     ua = u[a]
     wa = w[a]
     dr = 0.0
-    for b in near:
+    for j in range(near.shape[0]):
+        b = near[j]
         dx = xa - x[b]
         dz = za - z[b]
         f = kernel_dwdr_over_r(kern, np.sqrt(dx * dx + dz * dz)) * seen_weight(plate, seen_a,

@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from sphwave.physics.boundary import ModifiedDBC
-from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.plate import ThinPlate
 from sphwave.physics.repulsion import LennardJonesRepulsion
@@ -33,6 +33,7 @@ class Scheme(NamedTuple):
     repulsion: LennardJonesRepulsion | None = None
     density_filter: MLSFilter | ShepardFilter | None = None
     walls: ModifiedDBC | None = None  # None: the seed's dynamic boundary (continuity only)
+    hydrostatic: FourtakasCorrection | None = None  # with `diffusion`: Fourtakas et al. 2019
 
 
 class DensityFloor(NamedTuple):

@@ -18,7 +18,7 @@ from sphwave.neighbors import (
     make_grid,
 )
 from sphwave.particles import FLUID
-from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
@@ -42,7 +42,7 @@ def patch(disorder: float = 0.25, nx: int = 16, nz: int = 12, seed: int = 3):
 
 
 def rates(pos, vel, rho, mass, kern, laminar=None, artificial=None, diffusion=None,
-          xsph=None, gravity=G, press=None):
+          xsph=None, gravity=G, press=None, hydrostatic=None):
     """compute_rates on these particles; (acc, drho, xsph velocity) in the input order."""
     n = len(rho)
     grid = make_grid(pos[:, 0].min() - 1, pos[:, 0].max() + 1, pos[:, 1].min() - 1,
@@ -55,7 +55,7 @@ def rates(pos, vel, rho, mass, kern, laminar=None, artificial=None, diffusion=No
     kind = np.full(n, FLUID, dtype=np.int8)
     acc, drho, xv, vr = np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n)
     args = [np.ascontiguousarray(a[order]) for a in (pos, vel, rho, press, mass, kind)]
-    scheme = Scheme(gravity, laminar, artificial, diffusion, xsph)
+    scheme = Scheme(gravity, laminar, artificial, diffusion, xsph, hydrostatic=hydrostatic)
     nbrs = Neighbours(cells[order], start, grid.nx, grid.nz)
     pairs = build_pairs(args[0], args[5] == FLUID, nbrs, 2.0 * kern.h)
     compute_rates(*args, pairs, kern, scheme, Solids(), Rates(acc, drho, xv, vr))
@@ -67,7 +67,8 @@ def rates(pos, vel, rho, mass, kern, laminar=None, artificial=None, diffusion=No
 def all_effects(h):
     return {"laminar": LaminarViscosity(1e-6),
             "artificial": MonaghanArtificialViscosity(0.1, C0, h),
-            "diffusion": MolteniColagrossi(0.1, h, C0, RHO0 * G / C0**2, RHO0, 7.0),
+            "diffusion": MolteniColagrossi(0.1, h, C0),
+            "hydrostatic": FourtakasCorrection(RHO0 * G / C0**2, RHO0, 7.0),
             "xsph": XSPH(0.5)}
 
 

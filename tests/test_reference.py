@@ -9,11 +9,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sphwave.forces import Rates, compute_rates
+from sphwave.forces import RATE_UNIT, Rates, compute_rates
 from sphwave.kernels import make_kernel
 from sphwave.neighbors import Neighbours, build_pairs, cell_of_particles, counting_sort, make_grid
 from sphwave.particles import FIXED, FLUID, MOVING, PLATE_BOTTOM, PLATE_TOP, kind_mask
-from sphwave.physics.diffusion import MolteniColagrossi
+from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.plate import ThinPlate
 from sphwave.physics.repulsion import LennardJonesRepulsion
@@ -100,7 +100,8 @@ def reference(pos, vel, rho, press, mass, kind, h, scheme):
     pi = np.where(vdotr < 0, -art.alpha * art.c0 * mu / (0.5 * (ra + rb)), 0.0)
     pf = -mb * (press[:, None] / ra**2 + press[None, :] / rb**2 + pi) * f
     lf = mb * 4 * lam.nu * (r2 * f) / ((ra + rb) * (r2 + eta2))
-    hydro = dif.drho_dz * (0.5 * (ra + rb) / dif.rho0) ** (2 - dif.gamma) * dz
+    hs = scheme.hydrostatic
+    hydro = hs.drho_dz * (0.5 * (ra + rb) / hs.rho0) ** (2 - hs.gamma) * dz
     diff = np.where(fb, dif.delta * dif.h * dif.c0 * 2 * (ra - rb + hydro) * r2 * f
                     / (r2 + eta2) * mb / rb, 0.0)
     repels = (((rep.kinds >> kind.astype(int)) & 1) == 1)[None, :]
@@ -120,7 +121,7 @@ def reference(pos, vel, rho, press, mass, kind, h, scheme):
             "drho": total([cont, np.where(fa, diff, 0.0)]),
             "xu": total([-xf * du], fluid), "xw": total([-xf * dw], fluid),
             "visc": (np.where(fluid, np.max(np.where(act, np.abs(h * vdotr / (r2 + eta2)), 0),
-                                            axis=1), 0.0), 1.0)}
+                                            axis=1), 0.0), 1.0)}  # (rates of order 1 m/s)
 
 
 def sorted_pairs(pos, kind, reach, grid_pad=1.0, cell=None):
@@ -142,8 +143,9 @@ def test_compute_rates_matches_an_all_pairs_numpy_sum():
     press = np.empty_like(rho)
     tait_pressure(eos, rho, press)
     scheme = Scheme(G, LaminarViscosity(1e-6), MonaghanArtificialViscosity(0.1, C0, h),
-                    MolteniColagrossi(0.1, h, C0, RHO0 * G / C0**2, RHO0, 7.0), XSPH(0.5),
-                    LennardJonesRepulsion(DP, 5 * G * 0.16, kind_mask(FIXED, MOVING)))
+                    MolteniColagrossi(0.1, h, C0), XSPH(0.5),
+                    LennardJonesRepulsion(DP, 5 * G * 0.16, kind_mask(FIXED, MOVING)),
+                    hydrostatic=FourtakasCorrection(RHO0 * G / C0**2, RHO0, 7.0))
     order, pairs = sorted_pairs(pos, kind, 2 * h)
     args = [np.ascontiguousarray(a[order]) for a in (pos, vel, rho, press, mass, kind)]
     n = len(rho)
@@ -154,7 +156,9 @@ def test_compute_rates_matches_an_all_pairs_numpy_sum():
            "drho": out.drho, "xu": out.xsph[:, 0], "xw": out.xsph[:, 1],
            "visc": out.visc_rate}
     for name, (value, scale) in ref.items():
-        err = np.abs(got[name] - value) - 1e-12 * np.maximum(scale, 1e-30)
+        # the largest viscous rate is kept in whole RATE_UNITs, rounded down (forces.py)
+        quantum = RATE_UNIT if name == "visc" else 0.0
+        err = np.abs(got[name] - value) - 1e-12 * np.maximum(scale, 1e-30) - quantum
         assert err.max() <= 0.0, (name, np.abs(got[name] - value).max())
     lj_active = (ref["ax"][1] > 0).sum()
     assert lj_active > 0 and np.abs(ref["drho"][0]).max() > 0  # the patch exercises them

@@ -25,22 +25,30 @@ class MolteniColagrossi(NamedTuple):
     delta: float
     h: float
     c0: float
-    drho_dz: float = 0.0  # rho0 g / c0^2 with the hydrostatic correction, else 0
+
+
+class FourtakasCorrection(NamedTuple):
+    """The hydrostatic part that `"fourtakas"` leaves out of the diffusion (None: the
+    original Molteni-Colagrossi term). Its own effect, not a flag of the diffusion, so that
+    the original term compiles without its power function: the loop then vectorises."""
+
+    drho_dz: float  # rho0 g / c0^2
     rho0: float = 1000.0
     gamma: float = 7.0
 
 
 @pair_term
-def molteni_colagrossi_term(diff: MolteniColagrossi | None, rho_a: float, rho_b: float,
-                            dz: float, vol_b: float, r_dot_gradw: float, r2eta: float) -> float:
+def molteni_colagrossi_term(diff: MolteniColagrossi | None, hydro: FourtakasCorrection | None,
+                            rho_a: float, rho_b: float, dz: float, vol_b: float,
+                            r_dot_gradw: float, inv_r2eta: float) -> float:
     """The diffusion term of the fluid pair (a, b) in drho_a/dt; 0 without the effect (and
-    x + 0 folds away: jit.FASTMATH has nsz)."""
+    x + 0 folds away: jit.FASTMATH has nsz). `inv_r2eta` is 1 / (|r_ab|^2 + eta^2)."""
     if diff is None:
         return 0.0
     # r_ab . grad_a W < 0, so (rho_a - rho_b) * it pulls rho_a towards rho_b; dz = z_a - z_b,
     # and a hydrostatic rho_a - rho_b = -drho_dz dz gives no diffusion.
     dyn = rho_a - rho_b
-    if diff.drho_dz != 0.0:
-        mean = 0.5 * (rho_a + rho_b) / diff.rho0
-        dyn += diff.drho_dz * mean ** (2.0 - diff.gamma) * dz
-    return diff.delta * diff.h * diff.c0 * 2.0 * dyn * r_dot_gradw / r2eta * vol_b
+    if hydro is not None:
+        mean = 0.5 * (rho_a + rho_b) / hydro.rho0
+        dyn += hydro.drho_dz * mean ** (2.0 - hydro.gamma) * dz
+    return diff.delta * diff.h * diff.c0 * 2.0 * dyn * r_dot_gradw * inv_r2eta * vol_b

@@ -27,22 +27,24 @@ class MonaghanArtificialViscosity(NamedTuple):
 
 
 @pair_term
-def laminar_term(visc: LaminarViscosity | None, ax: float, az: float, mb: float, rho_a: float,
-                 rho_b: float, r_dot_gradw: float, r2eta: float, du: float,
+def laminar_term(visc: LaminarViscosity | None, ax: float, az: float, mb: float,
+                 inv_rho_sum: float, r_dot_gradw: float, inv_r2eta: float, du: float,
                  dw: float) -> tuple[float, float]:
-    """(ax, az) plus the laminar term, factor * v_ab."""
+    """(ax, az) plus the laminar term, factor * v_ab; `inv_rho_sum` is 1 / (rho_a + rho_b)
+    and `inv_r2eta` 1 / (|r_ab|^2 + eta^2) (the loop shares one division among the terms)."""
     if visc is None:
         return ax, az
-    lf = mb * 4.0 * visc.nu * r_dot_gradw / ((rho_a + rho_b) * r2eta)
+    lf = mb * 4.0 * visc.nu * r_dot_gradw * inv_rho_sum * inv_r2eta
     return ax + lf * du, az + lf * dw
 
 
 @pair_term
-def artificial_term(visc: MonaghanArtificialViscosity | None, mb: float, rho_a: float,
-                    rho_b: float, v_dot_r: float, r2eta: float) -> float:
+def artificial_term(visc: MonaghanArtificialViscosity | None, mb: float, inv_rho_sum: float,
+                    v_dot_r: float, inv_r2eta: float) -> float:
     """Monaghan's -m_b Pi_ab, to be added to the factor of grad_a W_ab in dv_a/dt; 0 for
-    receding pairs and without the effect (x + 0 folds away: jit.FASTMATH has nsz)."""
-    if visc is None or v_dot_r >= 0.0:
+    receding pairs and without the effect (x + 0 folds away: jit.FASTMATH has nsz).
+    1 / rho_bar_ab = 2 inv_rho_sum."""
+    if visc is None:
         return 0.0
-    mu = visc.h * v_dot_r / r2eta
-    return mb * visc.alpha * visc.c0 * mu / (0.5 * (rho_a + rho_b))
+    mu = visc.h * v_dot_r * inv_r2eta
+    return mb * visc.alpha * visc.c0 * mu * 2.0 * inv_rho_sum if v_dot_r < 0.0 else 0.0

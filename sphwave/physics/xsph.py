@@ -8,7 +8,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from sphwave.jit import pair_term
-from sphwave.kernels import Kernel, kernel_w
 
 
 class XSPH(NamedTuple):
@@ -16,10 +15,11 @@ class XSPH(NamedTuple):
 
 
 @pair_term
-def xsph_term(xsph: XSPH | None, xu: float, xw: float, mb: float, rho_a: float, rho_b: float,
-              kern: Kernel, r: float, du: float, dw: float) -> tuple[float, float]:
-    """(xu, xw) plus the XSPH correction of the fluid pair, factor * (v_b - v_a)."""
+def xsph_term(xsph: XSPH | None, xu: float, xw: float, mb: float, inv_rho_sum: float, w: float,
+              du: float, dw: float) -> tuple[float, float]:
+    """(xu, xw) plus the XSPH correction of the fluid pair, factor * (v_b - v_a), with
+    w = W_ab and 1 / rho_bar_ab = 2 inv_rho_sum."""
     if xsph is None:
         return xu, xw
-    xf = xsph.eps * mb * kernel_w(kern, r) / (0.5 * (rho_a + rho_b))
+    xf = xsph.eps * mb * w * 2.0 * inv_rho_sum
     return xu - xf * du, xw - xf * dw
