@@ -32,7 +32,8 @@ def _run(args: argparse.Namespace) -> int:
         print(f"sphwave: run stopped: {err}", file=sys.stderr)
         return 3
     print(f"sphwave: done: t = {sim.t:.4g} s in {sim.steps} steps, {sim.wall_time:.1f} s wall, "
-          f"{sim.particle_steps_per_second / 1e6:.2f} M particle-steps/s", file=sys.stderr)
+          f"{sim.particle_steps_per_second / 1e6:.2f} M particle-steps/s "
+          f"({sim.solver.sorts} sorts)", file=sys.stderr)
     return 0
 
 

@@ -12,6 +12,14 @@ thread pool, which could take them whole, ran the flume 1.75x slower here (2026-
 An effect that is None reaches its term as a NoneType argument; the term's `if effect is
 None` branch is then pruned when Numba compiles it (dead-branch pruning on arguments), and
 it returns its accumulator untouched: the effect costs nothing.
+
+What keeps the pair loop vectorised (LLVM, 4 doubles a lane group here; measured
+2026-12-16, docs/notebook.md): `error_model="numpy"` (no divide-by-zero test per division),
+an index loop over the pair list (`for j in range(n)`, not an iterator), no floating-point
+max-reduction (it must respect NaN; the time step's rate is kept as an integer maximum,
+forces._larger_rate), and no expensive call in a branch that depends on a runtime value: the
+vectoriser computes both sides of a branch, so a `pow` under a runtime flag is paid by every
+pair (the Fourtakas correction is therefore its own effect, None when not named).
 """
 
 from __future__ import annotations
