@@ -1,8 +1,11 @@
 """Cell-linked list built by counting sort (Hockney & Eastwood; as in DualSPHysics).
 
-Cells are squares of side 2h, numbered row by row (cell = iz * nx + ix). After sorting,
-the particles of a cell are contiguous, and so are the three cells ix-1..ix+1 of a row:
-a particle's neighbours are found in three index ranges, one per row above, at and below.
+Cells are squares of side 2h (+ the pair list's skin), numbered column by column (cell =
+ix * nz + iz). After sorting, the particles of a cell are contiguous, and so are the three
+cells iz-1..iz+1 of a column: a particle's neighbours are found in three index ranges, one
+per column left, at and right. Column by column, because a flume is long and shallow: the
+three columns' particles lie close together in memory (rows of a long flume would not: at
+600 k particles the cost per particle-step rose 30 % with row-by-row numbering).
 Particles outside the grid are counted into the nearest edge cell (correct, just slower).
 """
 
@@ -47,14 +50,17 @@ class Neighbours(NamedTuple):
 def cell_of_particles(pos: np.ndarray, grid: CellGrid) -> np.ndarray:
     n = pos.shape[0]
     cells = np.empty(n, dtype=np.int64)
-    inv = 1.0 / grid.size
     for i in range(n):
-        ix = int(np.floor((pos[i, 0] - grid.x0) * inv))
-        iz = int(np.floor((pos[i, 1] - grid.z0) * inv))
-        ix = min(max(ix, 0), grid.nx - 1)
-        iz = min(max(iz, 0), grid.nz - 1)
-        cells[i] = iz * grid.nx + ix
+        cells[i] = cell_index(grid, pos[i, 0], pos[i, 1])
     return cells
+
+
+@njit(cache=True, inline="always")
+def cell_index(grid: CellGrid, x: float, z: float) -> int:
+    """The cell of point (x, z); a point outside the grid gets the nearest edge cell."""
+    ix = min(max(int(np.floor((x - grid.x0) / grid.size)), 0), grid.nx - 1)
+    iz = min(max(int(np.floor((z - grid.z0) / grid.size)), 0), grid.nz - 1)
+    return ix * grid.nz + iz
 
 
 @njit(cache=True)
@@ -75,14 +81,16 @@ def counting_sort(cells: np.ndarray, ncells: int) -> tuple[np.ndarray, np.ndarra
 
 
 @njit(cache=True, inline="always")
-def row_range(cell_start: np.ndarray, cell: int, drow: int, nx: int, nz: int) -> tuple[int, int]:
-    """Index range [lo, hi) of the particles in the three cells of row (row(cell) + drow)."""
-    row = cell // nx + drow
-    if row < 0 or row >= nz:
+def column_range(cell_start: np.ndarray, cell: int, dcol: int, nx: int,
+                 nz: int) -> tuple[int, int]:
+    """Index range [lo, hi) of the particles in the three cells iz-1..iz+1 of column
+    (column(cell) + dcol)."""
+    col = cell // nz + dcol
+    if col < 0 or col >= nx:
         return 0, 0
-    col = cell - (cell // nx) * nx
-    lo = row * nx + max(col - 1, 0)
-    hi = row * nx + min(col + 1, nx - 1)
+    iz = cell - (cell // nz) * nz
+    lo = col * nz + max(iz - 1, 0)
+    hi = col * nz + min(iz + 1, nz - 1)
     return cell_start[lo], cell_start[hi + 1]
 
 
@@ -120,8 +128,8 @@ def _partners(a, pos, fluid, nbrs, reach2, out, at):
     k = 0
     xa = pos[a, 0]
     za = pos[a, 1]
-    for drow in range(-1, 2):
-        lo, hi = row_range(nbrs.cell_start, nbrs.cell[a], drow, nbrs.nx, nbrs.nz)
+    for dcol in range(-1, 2):
+        lo, hi = column_range(nbrs.cell_start, nbrs.cell[a], dcol, nbrs.nx, nbrs.nz)
         for b in range(lo, hi):
             dx = xa - pos[b, 0]
             dz = za - pos[b, 1]

@@ -25,7 +25,14 @@ import numpy as np
 from numba import njit
 
 from sphwave.kernels import Kernel, kernel_w
-from sphwave.neighbors import CellGrid, cell_of_particles, counting_sort, make_grid, row_range
+from sphwave.neighbors import (
+    CellGrid,
+    cell_index,
+    cell_of_particles,
+    column_range,
+    counting_sort,
+    make_grid,
+)
 from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, mls_value
 from sphwave.physics.plate import ThinPlate, visible
@@ -69,21 +76,14 @@ class Cloud(NamedTuple):
         return np.ascontiguousarray(ordered, dtype=np.float64)
 
 
-@njit(cache=True, inline="always")
-def _cell(grid: CellGrid, x, z):
-    ix = min(max(int(np.floor((x - grid.x0) / grid.size)), 0), grid.nx - 1)
-    iz = min(max(int(np.floor((z - grid.z0) / grid.size)), 0), grid.nz - 1)
-    return iz * grid.nx + ix
-
-
 @njit(cache=True)
 def _kernel_sum(px, pz, pos, vol, kind, start, grid: CellGrid, kern: Kernel, plate):
     """sum V W at (px, pz) over the fluid."""
     supp2 = 4.0 * kern.h * kern.h
-    cell = _cell(grid, px, pz)
+    cell = cell_index(grid, px, pz)
     s = 0.0
-    for drow in range(-1, 2):
-        lo, hi = row_range(start, cell, drow, grid.nx, grid.nz)
+    for dcol in range(-1, 2):
+        lo, hi = column_range(start, cell, dcol, grid.nx, grid.nz)
         for b in range(lo, hi):
             if kind[b] != FLUID:
                 continue
@@ -101,10 +101,10 @@ def _fields(px, pz, pos, vol, kind, start, grid: CellGrid, values, kern: Kernel,
     """First-order MLS interpolation of `values` at each point (NaN with no fluid near)."""
     supp2 = 4.0 * kern.h * kern.h
     for i in range(px.shape[0]):
-        cell = _cell(grid, px[i], pz[i])
+        cell = cell_index(grid, px[i], pz[i])
         m = NO_MOMENTS
-        for drow in range(-1, 2):
-            lo, hi = row_range(start, cell, drow, grid.nx, grid.nz)
+        for dcol in range(-1, 2):
+            lo, hi = column_range(start, cell, dcol, grid.nx, grid.nz)
             for b in range(lo, hi):
                 if kind[b] != FLUID:
                     continue
@@ -123,12 +123,11 @@ def _column_top(x, pos, kind, start, grid: CellGrid, reach):
     """The highest fluid particle with x - reach <= x_b < x + reach (-inf if none)."""
     ix = min(max(int(np.floor((x - grid.x0) / grid.size)), 0), grid.nx - 1)
     top = -np.inf
-    for iz in range(grid.nz):
-        lo = start[iz * grid.nx + max(ix - 1, 0)]
-        hi = start[iz * grid.nx + min(ix + 1, grid.nx - 1) + 1]
-        for b in range(lo, hi):
-            if kind[b] == FLUID and x - reach <= pos[b, 0] < x + reach and pos[b, 1] > top:
-                top = pos[b, 1]
+    lo = start[max(ix - 1, 0) * grid.nz]  # columns ix-1..ix+1, all their cells
+    hi = start[(min(ix + 1, grid.nx - 1) + 1) * grid.nz]
+    for b in range(lo, hi):
+        if kind[b] == FLUID and x - reach <= pos[b, 0] < x + reach and pos[b, 1] > top:
+            top = pos[b, 1]
     return top
 
 

@@ -41,7 +41,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
-from sphwave.neighbors import CellGrid, row_range
+from sphwave.neighbors import CellGrid, cell_index, column_range
 from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, linear_fit
 from sphwave.physics.plate import visible
@@ -66,20 +66,17 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
     h = kern.h
     inv_h = 1.0 / h
     supp2 = 4.0 * h * h
-    inv_cell = 1.0 / grid.size
     for a in prange(pos.shape[0]):
         if (ghosted >> kind[a]) & 1 == 0 or (mirror[a, 0] == 0.0
                                                     and mirror[a, 1] == 0.0):
             continue  # not a wall, or a wall with no ghost node
         xg = pos[a, 0] + mirror[a, 0]
         zg = pos[a, 1] + mirror[a, 1]
-        ix = min(max(int(np.floor((xg - grid.x0) * inv_cell)), 0), grid.nx - 1)
-        iz = min(max(int(np.floor((zg - grid.z0) * inv_cell)), 0), grid.nz - 1)
-        cell = iz * grid.nx + ix
+        cell = cell_index(grid, xg, zg)
         m = NO_MOMENTS  # over the fluid: A and s = sum m W phi
         filled = 0.0  # sum V W over fluid and solid: < 1 where the support reaches the air
-        for drow in range(-1, 2):
-            lo, hi = row_range(cell_start, cell, drow, grid.nx, grid.nz)
+        for dcol in range(-1, 2):
+            lo, hi = column_range(cell_start, cell, dcol, grid.nx, grid.nz)
             for b in range(lo, hi):
                 dx = (pos[b, 0] - xg) * inv_h
                 dz = (pos[b, 1] - zg) * inv_h

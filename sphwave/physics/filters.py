@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
-from sphwave.neighbors import Neighbours, row_range
+from sphwave.neighbors import Neighbours, column_range
 from sphwave.particles import FLUID
 from sphwave.physics.mls import NO_MOMENTS, add_moments, mls_value
 from sphwave.physics.plate import visible
@@ -44,8 +44,8 @@ def filter_density(pos, rho, mass, kind, nbrs: Neighbours, kern: Kernel, mls: bo
         xa = pos[a, 0]
         za = pos[a, 1]
         m = NO_MOMENTS  # A and s = sum m W (1, x_ab, z_ab)
-        for drow in range(-1, 2):
-            lo, hi = row_range(cell_start, cell[a], drow, nx, nz)
+        for dcol in range(-1, 2):
+            lo, hi = column_range(cell_start, cell[a], dcol, nx, nz)
             for b in range(lo, hi):
                 dx = xa - pos[b, 0]
                 dz = za - pos[b, 1]
