@@ -37,3 +37,30 @@ def test_bench_reports_throughput_and_memory(capsys):
 def test_bench_refuses_an_unknown_key():
     with pytest.raises(SceneError, match="physics.xspj"):
         run_benchmark([0.05], steps=1, overrides=["physics.xspj=0"])
+
+
+def test_bench_profile_accounts_for_the_run_phase_by_phase(capsys):
+    """`--profile`: a full run's steps (callbacks and writers included); the phases are
+    exclusive, so with the rest between them they add up to the time loop's wall time."""
+    (row,) = run_benchmark([0.05], steps=30, overrides=["physics.xsph=0"], profile=True)
+    phases = row["phases"]
+    assert row["steps"] == 30
+    assert {"rates (pair loop)", "integrate", "callback: watchdog",
+            "writer: timeseries"} <= set(phases)
+    assert 0.0 < sum(phases.values()) <= row["wall_s"]
+    out = capsys.readouterr().out
+    assert "| phase | wall (s) | share |" in out and "Numba threads, threading layer" in out
+
+
+def test_threads_option_sets_numba_and_refuses_what_numba_cannot_have(capsys):
+    import numba
+
+    from sphwave.cli import main
+
+    most = numba.config.NUMBA_NUM_THREADS
+    assert main(["bench", "--dp", "0.05", "--steps", "1", "--threads", "1"]) == 0
+    assert "1 Numba threads" in capsys.readouterr().out
+    numba.set_num_threads(most)
+    assert main(["bench", "--threads", str(most + 1)]) == 2
+    err = capsys.readouterr().err
+    assert f"--threads = {most + 1}" in err and f"between 1 and {most}" in err
