@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import re
+import signal
 import sys
 from dataclasses import replace
 from pathlib import Path
 
+from sphwave.checkpoint import checkpoint_scene
 from sphwave.scene import SceneError, load_scene
 
 
@@ -15,26 +18,66 @@ def _run(args: argparse.Namespace) -> int:
     from sphwave.callbacks import InstabilityError
     from sphwave.run import make_simulation
 
-    scene = load_scene(args.case, args.overrides)
-    if args.end_time is not None:
-        if args.end_time <= 0:
-            raise SceneError(f"--end-time = {args.end_time}: must be > 0")
-        scene = replace(scene, time=replace(scene.time, end=args.end_time))
-    outdir = Path(args.output) if args.output else Path("outputs") / scene.name
-    sim = make_simulation(scene, outdir, args.max_steps, progress=not args.quiet)
+    scene, outdir = _scene_and_outdir(args)
+    sim = make_simulation(scene, outdir, args.max_steps, progress=not args.quiet,
+                          resume=args.resume is not None)
     p = sim.solver.particles
     print(f"sphwave: {scene.name}: {p.n} particles ({int(p.fluid.sum())} fluid), "
           f"dp = {scene.resolution.dp} m, h = {sim.solver.kernel.h:.4g} m, "
-          f"c0 = {sim.solver.eos.c0:.3g} m/s -> {outdir}", file=sys.stderr)
+          f"c0 = {sim.solver.eos.c0:.3g} m/s -> {outdir}"
+          + (f" (resumed at t = {sim.t:.6g} s, step {sim.steps})" if args.resume else ""),
+          file=sys.stderr)
     try:
-        sim.run()
+        with _stopping_on_signals(sim):
+            sim.run(resumed=args.resume is not None)
     except InstabilityError as err:
         print(f"sphwave: run stopped: {err}", file=sys.stderr)
         return 3
+    if sim.stop_signal is not None:
+        name = signal.Signals(sim.stop_signal).name
+        print(f"sphwave: stopped by {name} at t = {sim.t:.6g} s, step {sim.steps}; outputs "
+              f"and checkpoint written; go on with: sphwave run --resume {outdir}",
+              file=sys.stderr)
+        return 128 + sim.stop_signal
     print(f"sphwave: done: t = {sim.t:.4g} s in {sim.steps} steps, {sim.wall_time:.1f} s wall, "
           f"{sim.particle_steps_per_second / 1e6:.2f} M particle-steps/s "
           f"({sim.solver.sorts} sorts)", file=sys.stderr)
     return 0
+
+
+def _scene_and_outdir(args: argparse.Namespace):
+    """The scene and output folder of `run`: the case and its overrides, or with --resume
+    the scene its checkpoint was written for."""
+    if args.resume is not None:
+        if args.case or args.overrides or args.output:
+            raise SceneError("--resume OUTDIR: goes on with the scene of its checkpoint; "
+                             "give no CASE, overrides or --output with it")
+        outdir = Path(args.resume)
+        scene = checkpoint_scene(outdir)
+    else:
+        if not args.case:
+            raise SceneError("run: give a scene file (CASE.toml) or --resume OUTDIR")
+        scene = load_scene(args.case, args.overrides)
+        outdir = Path(args.output) if args.output else Path("outputs") / scene.name
+    if args.end_time is not None:
+        if args.end_time <= 0:
+            raise SceneError(f"--end-time = {args.end_time}: must be > 0")
+        scene = replace(scene, time=replace(scene.time, end=args.end_time))
+    return scene, outdir
+
+
+@contextlib.contextmanager
+def _stopping_on_signals(sim):
+    """SIGINT and SIGTERM end the run cleanly after the step in progress (Simulation.run)."""
+    def stop(signum, frame):
+        sim.stop_signal = signum
+
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -132,12 +175,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="run a scene (TOML) with optional key.sub=value overrides")
-    run.add_argument("case", help="scene file, e.g. cases/solitary_flume.toml")
+    run.add_argument("case", nargs="?", help="scene file, e.g. cases/solitary_flume.toml")
     run.add_argument("overrides", nargs="*", help="overrides such as resolution.dp=0.01")
     run.add_argument("--output", "-o", help="output directory (default outputs/<name>)")
     run.add_argument("--end-time", type=float, help="override time.end (s)")
     run.add_argument("--max-steps", type=int, help="stop after this many steps")
     run.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+    run.add_argument("--resume", metavar="OUTDIR",
+                     help="go on from OUTDIR/checkpoint.h5, bit for bit (no CASE then)")
     run.set_defaults(func=_run)
 
     bench = sub.add_parser("bench", help="particle-steps/s and peak memory of a standard scene")

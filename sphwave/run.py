@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
+import tomli_w
+
 from sphwave.build import build_solver
 from sphwave.callbacks import (
     Diagnostics,
@@ -19,22 +21,29 @@ from sphwave.callbacks import (
     RunupProbe,
     Watchdog,
 )
+from sphwave.checkpoint import NAME as CHECKPOINT
+from sphwave.checkpoint import Checkpointer, restore
 from sphwave.io.timeseries import TimeSeriesFile
-from sphwave.scene import Scene, write_resolved
-from sphwave.schedules import IterationInterval, TimeInterval, WallTimeInterval
+from sphwave.provenance import provenance
+from sphwave.scene import Scene, scene_to_dict, write_resolved
+from sphwave.schedules import IterationInterval, Never, TimeInterval, WallTimeInterval
 from sphwave.settling import settle
 from sphwave.simulation import Simulation
 from sphwave.writers import TimeSeriesWriter, VTUSeries
 
 
 def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = None,
-                    progress: bool = True) -> Simulation:
-    """A Simulation of `scene` writing into `outdir` (created; the resolved scene first)."""
+                    progress: bool = True, resume: bool = False) -> Simulation:
+    """A Simulation of `scene` writing into `outdir` (created; the resolved scene first).
+    `resume`: go on from `outdir`'s checkpoint instead (checkpoint.py); run it with
+    `sim.run(resumed=True)`."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    write_resolved(scene, outdir / "scene.resolved.toml")
+    origin = provenance()
+    if not resume:
+        write_resolved(scene, outdir / "scene.resolved.toml", origin)
     solver = build_solver(scene)
-    if scene.time.settle > 0.0:
+    if scene.time.settle > 0.0 and not resume:
         watch = {"watchdog": Watchdog(IterationInterval(10), scene.time.dt_min, outdir)}
         if progress:
             watch["progress"] = Progress(WallTimeInterval(1.0), label="settling")
@@ -43,7 +52,8 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     sim = Simulation(solver, scene.time.end, max_steps)
     series = TimeSeriesFile(outdir / "timeseries.h5")
     series.attrs.update({"scene": scene.name, "dp": scene.resolution.dp,
-                         "smoothing_length": solver.kernel.h, "depth": scene.domain.depth})
+                         "smoothing_length": solver.kernel.h, "depth": scene.domain.depth,
+                         **origin})
     sample = TimeInterval(scene.gauges.interval if scene.gauges else 0.01)
     sim.callbacks["watchdog"] = Watchdog(IterationInterval(10), scene.time.dt_min, outdir)
     sim.callbacks["diagnostics"] = Diagnostics(series, replace(sample))
@@ -61,4 +71,13 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     if scene.output.vtu:
         sim.writers["vtu"] = VTUSeries(outdir, TimeInterval(scene.output.interval))
     sim.writers["timeseries"] = TimeSeriesWriter(series, TimeInterval(scene.output.interval))
+    every = scene.output.checkpoint
+    sim.writers["checkpoint"] = Checkpointer(  # last: it saves what the others did
+        outdir, WallTimeInterval(every) if every > 0 else Never(),
+        tomli_w.dumps(scene_to_dict(scene)))
+    if resume:
+        restore(sim, outdir / CHECKPOINT)
+        series.attrs["resumed_from_step"] = solver.steps
+        if "progress" in sim.callbacks:
+            sim.callbacks["progress"].resumed(solver.steps)
     return sim

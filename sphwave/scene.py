@@ -15,6 +15,7 @@ import tempfile
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -291,10 +292,12 @@ class Gauges:
 
 @dataclass(frozen=True)
 class Output:
-    """Snapshot interval [s] and whether to write VTU files."""
+    """Snapshot interval [s], whether to write VTU files, and the wall time [s] between
+    checkpoints (0: only when the run is stopped by a signal)."""
 
     interval: float = _float(0.1, "> 0")
     vtu: bool = _bool(True)
+    checkpoint: float = _float(600.0, ">= 0")
 
 
 @dataclass(frozen=True)
@@ -315,6 +318,20 @@ class Scene:
     gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
     column: Column | None = field(default=None, metadata={"section": Column})
     bed: Bed | None = field(default=None, metadata={"section": Bed})
+
+    def __post_init__(self) -> None:
+        """Every key and every cross-check is validated whenever a scene is made, also by
+        `dataclasses.replace` (the command line's --end-time, the studies)."""
+        for f in fields(self):
+            section, cls = getattr(self, f.name), f.metadata.get("section")
+            if cls is None:
+                f.metadata["parse"](f.name, section)  # a top-level key (the name)
+                continue
+            if section is None:
+                continue
+            for g in fields(cls):
+                g.metadata["parse"](f"{f.name}.{g.name}", getattr(section, g.name))
+        _cross_check(self)
 
 
 # --- conversion
@@ -363,6 +380,7 @@ def _cross_check(s: Scene) -> None:
             dp,
             f"too coarse: need domain.depth / dp >= 4 (dp <= {d.depth / 4:g})",
         )
+    _check_spacing(d, dp)
     if s.wavemaker and s.wavemaker.height >= d.depth:
         raise _invalid(
             "wavemaker.height",
@@ -411,6 +429,35 @@ def _cross_check(s: Scene) -> None:
                     f"{x:g} is outside the domain; each x must be > 0 and "
                     f"< domain.length ({d.length:g})",
                 )
+
+
+def _check_spacing(d: Domain, dp: float) -> None:
+    """The particles fill whole spacings: dp must divide the depth and the length, or the
+    water would stand at round(depth / dp) dp, not at the depth the gauges measure from. The
+    tolerance, 1e-5 of the count, accepts a spacing written to six digits (0.0285714 for
+    0.2 / 7: the depth is then off by 1.4 micrometres)."""
+    off = [(key, size, size / dp) for key, size in (("domain.depth", d.depth),
+                                                     ("domain.length", d.length))
+           if abs(size / dp - round(size / dp)) > 1e-5 * max(1.0, size / dp)]
+    if not off:
+        return
+    key, size, n = off[0]
+    common = _common_divisor(d.depth, d.length)
+    k = common / dp
+    near = sorted({common / max(1, math.floor(k)), common / math.ceil(k)})
+    raise _invalid("resolution.dp", dp,
+                   f"must divide {key} = {size:g} m ({n:.4g} spacings: the particles would "
+                   f"fill {max(1, round(n)) * dp:.6g} m); the nearest spacings that divide "
+                   f"both domain.depth and domain.length: "
+                   f"{' and '.join(f'{v:.6g}' for v in near)}")
+
+
+def _common_divisor(a: float, b: float) -> float:
+    """The largest length that divides both a and b (as the decimals they are written in)."""
+    fa = Fraction(repr(a)).limit_denominator(10**9)
+    fb = Fraction(repr(b)).limit_denominator(10**9)
+    den = fa.denominator * fb.denominator
+    return math.gcd(fa.numerator * fb.denominator, fb.numerator * fa.denominator) / den
 
 
 def _piston_stroke(s: Scene) -> float:
@@ -472,9 +519,7 @@ def scene_from_dict(data: Mapping[str, Any]) -> Scene:
         )
     if (w := values.get("wavemaker")) and w.kind == "none":
         values["wavemaker"] = None
-    scene = Scene(**values)
-    _cross_check(scene)
-    return scene
+    return Scene(**values)  # (validated as it is made: Scene.__post_init__)
 
 
 def scene_to_dict(scene: Scene) -> dict[str, Any]:
@@ -549,10 +594,12 @@ def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
         raise SceneError(f"{path}: {err}") from None
 
 
-def write_resolved(scene: Scene, path: str | Path) -> None:
-    """Atomically write ``scene`` with every default filled in as TOML."""
+def write_resolved(scene: Scene, path: str | Path, header: Mapping[str, Any] = ()) -> None:
+    """Atomically write ``scene`` with every default filled in as TOML, after `header`'s
+    items as comment lines (provenance.py)."""
     path = Path(path)
-    text = tomli_w.dumps(scene_to_dict(scene))
+    head = "".join(f"# {key}: {value}\n" for key, value in dict(header).items())
+    text = head + tomli_w.dumps(scene_to_dict(scene))
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:

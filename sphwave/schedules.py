@@ -39,6 +39,17 @@ class IterationInterval:
 
 
 @dataclass
+class Never:
+    """Never fires (an event that only runs when asked)."""
+
+    def next_time(self) -> float:
+        return math.inf
+
+    def due(self, t: float, steps: int) -> bool:
+        return False
+
+
+@dataclass
 class WallTimeInterval:
     """Every `seconds` of wall-clock time (the first call fires)."""
 

@@ -31,6 +31,8 @@ class Simulation:
         self.writers: dict[str, Scheduled] = {}
         self.callbacks: dict[str, Scheduled] = {}
         self.wall_time = 0.0
+        self.stop_signal: int | None = None  # set (by a signal handler) to stop cleanly
+        self._first_step = 0  # the step this process started from (a resumed run's)
 
     @property
     def t(self) -> float:
@@ -64,15 +66,24 @@ class Simulation:
             return True
         return self.t >= self.stop_time - 1e-9 * max(1.0, self.stop_time)
 
-    def run(self) -> None:
+    def run(self, resumed: bool = False) -> None:
+        """Step to the stop time. With `stop_signal` set (by a signal handler) the run stops
+        after the step in progress and its events. A "checkpoint" writer, when there is one,
+        writes a last checkpoint however the loop ended (unless an exception ended it).
+        `resumed`: the state comes from a checkpoint, taken after its step's events fired,
+        so they do not fire again."""
         import time
 
         start = time.perf_counter()
+        self._first_step = self.steps
         try:
-            self._fire()
-            while not self.done():
+            if not resumed:
+                self._fire()
+            while not self.done() and self.stop_signal is None:
                 self.solver.step(self._dt())
                 self._fire()
+            if "checkpoint" in self.writers:  # however it ended: resume, or extend it
+                self.writers["checkpoint"](self)
         finally:
             self.wall_time += time.perf_counter() - start
             for event in self._events():
@@ -82,4 +93,5 @@ class Simulation:
 
     @property
     def particle_steps_per_second(self) -> float:
-        return self.steps * self.solver.particles.n / self.wall_time if self.wall_time else math.nan
+        steps = self.steps - self._first_step
+        return steps * self.solver.particles.n / self.wall_time if self.wall_time else math.nan

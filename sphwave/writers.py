@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.io.vtu import write_pvd, write_vtu
 from sphwave.schedules import TimeInterval
@@ -33,6 +35,13 @@ class VTUSeries:
                   snapshot_field_data(sim))
         self.entries.append((s.t, name))
         write_pvd(self.directory / f"{self.prefix}.pvd", self.entries)
+
+    def state(self) -> dict:
+        return {"times": np.array([t for t, _ in self.entries], dtype=np.float64)}
+
+    def restore(self, state: dict) -> None:
+        self.entries = [(float(t), f"{self.prefix}_{i:06d}.vtu")
+                        for i, t in enumerate(state["times"])]
 
 
 class TimeSeriesWriter:

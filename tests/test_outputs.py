@@ -77,15 +77,40 @@ def test_timeseries_has_gauges_and_diagnostics_with_units(run_dir):
 
 def test_resolved_scene_reloads_identically(run_dir):
     """Every section and key, defaults included (frozen dataclasses compare field by field),
-    and a rerun of the resolved file resolves to the same file."""
+    and a rerun of the resolved file resolves to the same file (below its provenance
+    comments)."""
     out, sim = run_dir
     scene = load_scene(out / "scene.resolved.toml")
     assert scene == sim.scene
     again = out.parent / "again.toml"
     write_resolved(scene, again)
-    assert again.read_text() == (out / "scene.resolved.toml").read_text()
+
+    def body(path):
+        return [line for line in path.read_text().splitlines() if not line.startswith("#")]
+
+    assert body(again) == body(out / "scene.resolved.toml")
 
 
 def test_no_temporary_files_left(run_dir):
     out, _ = run_dir
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
+
+
+def test_outputs_record_where_the_numbers_come_from(run_dir):
+    """Provenance: version, commit (this checkout's), command line, Numba and its threads,
+    start time, in timeseries.h5's attributes and at the head of scene.resolved.toml."""
+    import numba
+
+    from sphwave.provenance import git_commit
+
+    out, _ = run_dir
+    keys = ("sphwave_version", "git_commit", "command_line", "numba_version",
+            "numba_threads", "started")
+    with h5py.File(out / "timeseries.h5", "r") as f:
+        attrs = dict(f.attrs)
+    assert all(k in attrs for k in keys)
+    assert attrs["numba_version"] == numba.__version__ and attrs["numba_threads"] >= 1
+    assert attrs["git_commit"] == git_commit() and len(attrs["git_commit"]) >= 40
+    head = (out / "scene.resolved.toml").read_text().splitlines()[:len(keys)]
+    assert [line.split(":")[0] for line in head] == [f"# {k}" for k in keys]
+    assert load_scene(out / "scene.resolved.toml").name == "tiny"  # still a scene file

@@ -405,3 +405,34 @@ def test_ghost_node_walls_need_a_density_filter() -> None:
     with pytest.raises(SceneError, match=r"physics\.boundary = 'mdbc': needs a density filter"):
         scene_from_dict(_with("physics", density_filter="none"))
     assert scene_from_dict(_with("physics", density_filter="none", boundary="dbc"))
+
+
+@pytest.mark.parametrize("dp, filled", [(0.03, "0.21 m"), (0.015, "0.195 m")])
+def test_a_spacing_that_does_not_divide_the_depth_is_refused_with_the_nearest_that_do(dp,
+                                                                                      filled):
+    """The lattice holds whole spacings: dp = 0.03 would fill the 0.2 m flume to 0.21 m."""
+    from sphwave.scene import load_scene
+
+    with pytest.raises(SceneError) as err:
+        load_scene("cases/solitary_plate.toml", [f"resolution.dp={dp}"])
+    text = str(err.value)
+    assert f"resolution.dp = {dp}" in text and "domain.depth = 0.2 m" in text
+    assert filled in text
+    nearest = [float(v) for v in text.rsplit(": ", 1)[1].split(" and ")]
+    assert nearest[0] < dp < nearest[1]
+    for v in nearest:  # each one, as printed: the depth to well within dp/10, the length
+        assert abs(round(0.2 / v) * v - 0.2) < 1e-3 * v  # to 1e-5 of itself (the check's)
+        assert abs(round(18.0 / v) * v - 18.0) < 1e-5 * 18.0
+        load_scene("cases/solitary_plate.toml", [f"resolution.dp={v!r}"])
+
+
+def test_a_scene_is_validated_whenever_it_is_made_also_by_replace():
+    import dataclasses
+
+    from sphwave.scene import load_scene
+
+    scene = load_scene("cases/solitary_flume_short.toml")
+    with pytest.raises(SceneError, match="time.end"):
+        dataclasses.replace(scene, time=dataclasses.replace(scene.time, end=-1.0))
+    with pytest.raises(SceneError, match="resolution.dp"):
+        dataclasses.replace(scene, resolution=dataclasses.replace(scene.resolution, dp=0.03))

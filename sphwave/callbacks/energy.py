@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.probes import Cloud, energies, piston_force
 
@@ -33,3 +35,12 @@ class EnergyBudget:
         row = {"time": s.t, "kinetic": kinetic, "potential": potential,
                "piston_work": self.work, "piston_force": force}
         self.series.append("energy", row, self.UNITS)
+
+    def state(self) -> dict:
+        last = () if self._last is None else self._last
+        return {"work": self.work, "last": np.array(last, dtype=np.float64)}
+
+    def restore(self, state: dict) -> None:
+        self.work = float(state["work"])
+        last = state["last"]
+        self._last = (float(last[0]), float(last[1])) if len(last) else None

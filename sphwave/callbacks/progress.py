@@ -33,6 +33,11 @@ class Progress:
         self.stream.write(("\r" + line) if tty else (line + "\n"))
         self.stream.flush()
 
+    def resumed(self, steps: int) -> None:
+        """A resumed run: the rate counts the steps from here."""
+        self.start = time.perf_counter()
+        self.start_steps = steps
+
     def close(self, sim) -> None:
         self(sim)
         if getattr(self.stream, "isatty", lambda: False)():

@@ -1,0 +1,111 @@
+"""Checkpoints and clean stops: a run killed (kill -9) or interrupted (SIGINT) and resumed
+from its checkpoint ends exactly as the uninterrupted run, in every particle array and every
+time-series dataset; a resumed run resumed again too."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from sphwave.cli import main
+from sphwave.io.vtu import read_pvd, read_vtu
+
+# 2,968 particles, 480 steps; a checkpoint after every step (output.checkpoint: wall time)
+CASE = ["cases/solitary_flume_short.toml", "resolution.dp=0.05", "time.end=0.6",
+        "output.checkpoint=0.001"]
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("whole")
+    assert main(["run", *CASE, "-q", "-o", str(out)]) == 0
+    return out
+
+
+def datasets(path: Path) -> dict[str, np.ndarray]:
+    found = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: found.__setitem__(n, o[()])
+                     if isinstance(o, h5py.Dataset) else None)
+    return found
+
+
+def assert_same_run(a: Path, b: Path) -> None:
+    da, db = datasets(a / "timeseries.h5"), datasets(b / "timeseries.h5")
+    assert sorted(da) == sorted(db)
+    for name in da:
+        assert np.array_equal(da[name], db[name]), name
+    snaps_a, snaps_b = read_pvd(a / "particles.pvd"), read_pvd(b / "particles.pvd")
+    assert [t for t, _ in snaps_a] == [t for t, _ in snaps_b]
+    for (_, pa), (_, pb) in zip(snaps_a, snaps_b, strict=True):
+        va, vb = read_vtu(pa), read_vtu(pb)
+        for field in ("pos", "vel", "rho", "pid"):
+            assert np.array_equal(getattr(va, field), getattr(vb, field)), (pa, field)
+
+
+def start(out: Path) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "sphwave.cli", "run", *CASE, "-q", "-o",
+                             str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_checkpoint(proc: subprocess.Popen, out: Path, steps: int) -> int:
+    """Wait until the checkpoint holds at least `steps` steps; its step count."""
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()
+        try:
+            with h5py.File(out / "checkpoint.h5", "r") as f:
+                if f.attrs["steps"] >= steps:
+                    return int(f.attrs["steps"])
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.02)
+    raise AssertionError("no checkpoint within 2 minutes")
+
+
+def test_killed_run_resumes_bit_for_bit(uninterrupted, tmp_path):
+    step = int(np.random.default_rng(20).integers(20, 300))  # a seeded "random" step
+    proc = start(tmp_path)
+    wait_for_checkpoint(proc, tmp_path, step)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    assert_same_run(uninterrupted, tmp_path)
+
+
+def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterrupted,
+                                                                        tmp_path, capsys):
+    proc = start(tmp_path)
+    wait_for_checkpoint(proc, tmp_path, 40)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "stopped by SIGINT" in err and f"sphwave run --resume {tmp_path}" in err
+    with h5py.File(tmp_path / "checkpoint.h5", "r") as f:
+        stopped = int(f.attrs["steps"])
+    assert 40 <= stopped < 480
+    datasets(tmp_path / "timeseries.h5")  # the outputs so far open in their readers
+    read_pvd(tmp_path / "particles.pvd")
+    # resumed for a few steps only, then resumed again to the end
+    assert main(["run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37)]) == 0
+    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    assert_same_run(uninterrupted, tmp_path)
+    assert "resumed at t =" in capsys.readouterr().err
+
+
+def test_resume_refuses_a_folder_without_a_checkpoint_and_a_case_beside_it(tmp_path, capsys):
+    assert main(["run", "--resume", str(tmp_path)]) == 2
+    assert "no checkpoint.h5 there" in capsys.readouterr().err
+    assert main(["run", "cases/dam_break.toml", "--resume", str(tmp_path)]) == 2
+    assert "give no CASE" in capsys.readouterr().err
