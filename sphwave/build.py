@@ -4,6 +4,7 @@ effects and the solids' rules."""
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.scene import Scene
+from sphwave.scene import Scene, SceneError
 from sphwave.scheme import DensityFloor, Scheme, Solids
 from sphwave.solver import Solver
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
@@ -58,8 +59,43 @@ def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:
     return None
 
 
+BYTES_PER_PARTICLE = 1024  # measured 491-536 B of arrays at the peak (docs/validation.md)
+
+
+def estimated_particles(scene: Scene) -> int:
+    """About how many particles a scene makes: the water (the column's, for a dam break)
+    and ceil(2h / dp) + 1 layers of walls round the flume."""
+    d, dp = scene.domain, scene.resolution.dp
+    width = scene.column.width if scene.column is not None else d.length
+    layers = math.ceil(2.0 * scene.resolution.coefh) + 1
+    return int(width * d.depth / dp**2 + layers * (d.length + 2.0 * d.height) / dp)
+
+
+def available_memory() -> int:
+    """Bytes this machine can give (MemAvailable on Linux; else all physical memory)."""
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_memory(scene: Scene) -> None:
+    """Refuse, before allocating anything, a scene whose arrays would not fit."""
+    n = estimated_particles(scene)
+    need, have = n * BYTES_PER_PARTICLE, available_memory()
+    if need > have:
+        raise SceneError(f"resolution.dp = {scene.resolution.dp:g}: about {n:.3g} particles, "
+                         f"about {need / 2**30:.3g} GiB of arrays, more than the "
+                         f"{have / 2**30:.3g} GiB this machine has available; use a larger dp")
+
+
 def build_geometry(scene: Scene) -> tuple[Particles, Flume, TaitEOS]:
     """The particles, the flume's solids and the EOS of a scene (no solver)."""
+    check_memory(scene)
     d, res, fl = scene.domain, scene.resolution, scene.fluid
     eos = TaitEOS(fl.rho0, sound_speed(scene), fl.gamma)
     plate = None

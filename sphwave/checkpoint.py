@@ -22,6 +22,7 @@ import numpy as np
 from sphwave.io.atomic import atomic_path
 from sphwave.neighbors import PairList
 from sphwave.particles import Particles
+from sphwave.scene import SceneError
 from sphwave.schedules import TimeInterval
 
 NAME = "checkpoint.h5"
@@ -73,7 +74,7 @@ def restore(sim, path: Path) -> None:
     s = sim.solver
     with h5py.File(path, "r") as f:
         if f.attrs.get("format") != FORMAT:
-            raise ValueError(f"{path}: not a checkpoint of this sphwave (format "
+            raise SceneError(f"{path}: not a checkpoint of this sphwave (format "
                              f"{f.attrs.get('format')}, expected {FORMAT})")
         s.particles = Particles(**{k: f[f"particles/{k}"][()] for k in f["particles"]})
         for name in SOLVER_ARRAYS:
@@ -104,7 +105,7 @@ def checkpoint_scene(outdir: str | Path):
     """The scene a checkpoint in `outdir` was written for."""
     import tomllib
 
-    from sphwave.scene import SceneError, scene_from_dict
+    from sphwave.scene import scene_from_dict
 
     path = Path(outdir) / NAME
     if not path.exists():

@@ -132,8 +132,6 @@ def _validate(args: argparse.Namespace) -> int:
     from sphwave.analysis.validate import summary, write_validation
 
     outdir = Path(args.outdir)
-    if not (outdir / "timeseries.h5").is_file() or not (outdir / "scene.resolved.toml").is_file():
-        raise SceneError(f"{outdir}: no timeseries.h5 / scene.resolved.toml (not a run?)")
     metrics = write_validation(outdir)
     print(summary(metrics))
     print(f"wrote {outdir / 'validation.json'} and {outdir / 'gauges_vs_theory.png'}")
@@ -171,7 +169,11 @@ def _accuracy(args: argparse.Namespace, scene) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sphwave", description=__doc__)
+    from sphwave.provenance import version
+
+    parser = argparse.ArgumentParser(prog="sphwave", description=__doc__, epilog=EXIT_STATUSES,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"sphwave {version()}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="run a scene (TOML) with optional key.sub=value overrides")
@@ -257,6 +259,14 @@ def _set_threads(n: int) -> None:
                          "was started with; set NUMBA_NUM_THREADS for more)")
     numba.set_num_threads(n)
 
+
+EXIT_STATUSES = """exit status:
+  0    done
+  2    bad input: a scene key, a value, a file or folder that is missing or incomplete
+       (one line on stderr names what and what is allowed)
+  3    numerical stop: the watchdog stopped the run (its report says where and why)
+  130  stopped by SIGINT (Ctrl-C), 143 by SIGTERM: outputs and checkpoint written;
+       go on with `sphwave run --resume OUTDIR`"""
 
 _OVERRIDE = re.compile(r"^[A-Za-z_]\w*(\.\w+)+=")
 

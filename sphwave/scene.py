@@ -186,7 +186,7 @@ class Fluid:
     rho0: float = _float(1000.0, "> 0")
     coefsound: float = _float(10.0, "> 0")
     nu: float = _float(1e-6, ">= 0")
-    gravity: float = _float(9.81, ">= 0")
+    gravity: float = _float(9.81, "> 0")  # > 0: the sound speed is coefsound sqrt(g depth)
     gamma: float = _float(7.0, ">= 1")
 
 
@@ -380,7 +380,7 @@ def _cross_check(s: Scene) -> None:
             dp,
             f"too coarse: need domain.depth / dp >= 4 (dp <= {d.depth / 4:g})",
         )
-    _check_spacing(d, dp)
+    _check_spacing(s, dp)
     if s.wavemaker and s.wavemaker.height >= d.depth:
         raise _invalid(
             "wavemaker.height",
@@ -388,6 +388,10 @@ def _cross_check(s: Scene) -> None:
             f"must be < domain.depth ({d.depth:g})",
         )
     if p := s.plate:
+        if p.length < dp:
+            raise _invalid("plate.length", p.length,
+                           f"must be >= resolution.dp ({dp:g}): the plate needs at least one "
+                           "particle along it")
         if p.start + p.length > d.length:
             raise _invalid(
                 "plate.length",
@@ -431,33 +435,36 @@ def _cross_check(s: Scene) -> None:
                 )
 
 
-def _check_spacing(d: Domain, dp: float) -> None:
-    """The particles fill whole spacings: dp must divide the depth and the length, or the
-    water would stand at round(depth / dp) dp, not at the depth the gauges measure from. The
-    tolerance, 1e-5 of the count, accepts a spacing written to six digits (0.0285714 for
-    0.2 / 7: the depth is then off by 1.4 micrometres)."""
-    off = [(key, size, size / dp) for key, size in (("domain.depth", d.depth),
-                                                     ("domain.length", d.length))
-           if abs(size / dp - round(size / dp)) > 1e-5 * max(1.0, size / dp)]
+def _check_spacing(s: Scene, dp: float) -> None:
+    """The particles fill whole spacings: dp must divide the depth and the length (and a dam
+    break's column), or the water would stand at round(depth / dp) dp, not at the depth the
+    gauges measure from. The tolerance, 1e-5 of the count, accepts a spacing written to six
+    digits (0.0285714 for 0.2 / 7: the depth is then off by 1.4 micrometres)."""
+    d = s.domain
+    sizes = [("domain.depth", d.depth), ("domain.length", d.length)]
+    if s.column is not None:
+        sizes.append(("column.width", s.column.width))
+    off = [(key, size, size / dp) for key, size in sizes
+           if abs(size / dp - round(size / dp)) > 1e-5 * max(1.0, size / dp)
+           or round(size / dp) < 1]
     if not off:
         return
     key, size, n = off[0]
-    common = _common_divisor(d.depth, d.length)
+    common = _common_divisor(*(size for _, size in sizes))
     k = common / dp
-    near = sorted({common / max(1, math.floor(k)), common / math.ceil(k)})
+    near = sorted({common / max(1, math.floor(k)), common / max(1, math.ceil(k))})
+    names = " and ".join(key for key, _ in sizes)
     raise _invalid("resolution.dp", dp,
                    f"must divide {key} = {size:g} m ({n:.4g} spacings: the particles would "
                    f"fill {max(1, round(n)) * dp:.6g} m); the nearest spacings that divide "
-                   f"both domain.depth and domain.length: "
-                   f"{' and '.join(f'{v:.6g}' for v in near)}")
+                   f"{names}: {' and '.join(f'{v:.6g}' for v in near)}")
 
 
-def _common_divisor(a: float, b: float) -> float:
-    """The largest length that divides both a and b (as the decimals they are written in)."""
-    fa = Fraction(repr(a)).limit_denominator(10**9)
-    fb = Fraction(repr(b)).limit_denominator(10**9)
-    den = fa.denominator * fb.denominator
-    return math.gcd(fa.numerator * fb.denominator, fb.numerator * fa.denominator) / den
+def _common_divisor(*sizes: float) -> float:
+    """The largest length that divides all `sizes` (as the decimals they are written in)."""
+    fracs = [Fraction(repr(v)).limit_denominator(10**9) for v in sizes]
+    den = math.lcm(*(f.denominator for f in fracs))
+    return math.gcd(*(int(f * den) for f in fracs)) / den
 
 
 def _piston_stroke(s: Scene) -> float:

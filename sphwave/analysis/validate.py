@@ -16,7 +16,7 @@ from sphwave.analysis.solitary import (
     grimshaw,
     grimshaw_celerity,
 )
-from sphwave.scene import load_scene
+from sphwave.scene import SceneError, load_scene
 
 
 def gauge_metrics(outdir: str | Path) -> dict:
@@ -24,16 +24,19 @@ def gauge_metrics(outdir: str | Path) -> dict:
     shape errors against the first-order and Grimshaw waves (crest aligned, window
     |t - t_crest| <= 2 / (k c), where the wave is above 7 % of H)."""
     outdir = Path(outdir)
-    scene = load_scene(outdir / "scene.resolved.toml")
+    scene, x, t, eta = _gauge_records(outdir)
     depth = scene.domain.depth
-    height = scene.wavemaker.height if scene.wavemaker else float("nan")
+    height = scene.wavemaker.height
     g = scene.fluid.gravity
-    with h5py.File(outdir / "timeseries.h5") as f:
-        x = f["gauges/x"][:]
-        t = f["gauges/time"][:]
-        eta = f["gauges/eta"][:]
     c1 = first_order_celerity(height, depth, g)
     window = 2.0 / (first_order_k(height, depth) * c1)
+    passed = [j for j in range(len(x)) if _passed(t, eta[:, j], window)]
+    if not passed:
+        raise SceneError(f"{outdir}: the wave has not passed any gauge by t = {t[-1]:.4g} s "
+                         f"(gauges at x = {', '.join(f'{v:g}' for v in x)} m; a crest and "
+                         f"{window:.3g} s after it are needed): nothing to compare yet")
+    not_reached = [float(x[j]) for j in range(len(x)) if j not in passed]
+    x, eta = x[passed], eta[:, passed]
     gauges = []
     for j, xj in enumerate(x):
         cr = crest(t, eta[:, j])
@@ -60,7 +63,44 @@ def gauge_metrics(outdir: str | Path) -> dict:
         "celerity_error_first_order": c_meas / c1 - 1.0,
     }
     metrics["celerity_first_to_last_error"] = metrics["celerity_first_to_last"] / c1 - 1.0
+    metrics["not_reached"] = not_reached
     return metrics
+
+
+def _gauge_records(outdir: Path):
+    """The scene and the gauge records of a run folder, or a SceneError saying what is
+    missing."""
+    if not outdir.is_dir():
+        raise SceneError(f"{outdir}: no such folder")
+    for name in ("scene.resolved.toml", "timeseries.h5"):
+        if not (outdir / name).is_file():
+            raise SceneError(f"{outdir}: no {name} (not a sphwave run folder?)")
+    scene = load_scene(outdir / "scene.resolved.toml")
+    if scene.wavemaker is None:
+        raise SceneError(f"{outdir}: the scene has no wavemaker: no wave to compare with "
+                         "solitary-wave theory")
+    try:
+        with h5py.File(outdir / "timeseries.h5", "r") as f:
+            if "gauges/eta" not in f:
+                raise SceneError(f"{outdir}: timeseries.h5 has no gauges (the scene has no "
+                                 "[gauges]; `sphwave gauges OUTDIR --x ...` reads them from "
+                                 "the VTU files)")
+            x, t, eta = f["gauges/x"][:], f["gauges/time"][:], f["gauges/eta"][:]
+    except OSError as err:
+        raise SceneError(f"{outdir}: timeseries.h5 is not readable ({err})") from err
+    if len(t) < 3:
+        raise SceneError(f"{outdir}: only {len(t)} gauge samples (the run stopped at the "
+                         "start)")
+    return scene, x, t, eta
+
+
+def _passed(t: np.ndarray, eta: np.ndarray, window: float) -> bool:
+    """Whether a gauge's record holds the crest and `window` after it."""
+    finite = np.isfinite(eta)
+    if finite.sum() < 3:
+        return False
+    i = int(np.nanargmax(eta))
+    return 0 < i < len(eta) - 1 and t[-1] >= t[i] + window
 
 
 def seed_comparison(outdir: str | Path, metrics: dict) -> dict | None:
@@ -102,4 +142,7 @@ def summary(metrics: dict) -> str:
     lines.append(f"  celerity {metrics['celerity_first_to_last']:.4f} m/s between the first and "
                  f"last gauge, theory {metrics['celerity_first_order']:.4f} m/s "
                  f"({100 * metrics['celerity_first_to_last_error']:+.2f} %)")
+    if metrics.get("not_reached"):
+        lines.append("  not yet passed by the wave (left out): x = "
+                     + ", ".join(f"{v:g}" for v in metrics["not_reached"]) + " m")
     return "\n".join(lines)

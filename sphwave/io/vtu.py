@@ -15,6 +15,7 @@ import meshio
 import numpy as np
 
 from sphwave.io.atomic import atomic_path
+from sphwave.scene import SceneError
 
 
 def write_vtu(path: str | Path, pos: np.ndarray, vel: np.ndarray, pressure: np.ndarray,
@@ -62,8 +63,16 @@ class Snapshot:
 
 
 def read_vtu(path: str | Path) -> Snapshot:
-    mesh = meshio.read(path)
+    try:  # the VTU reader itself: meshio.read() would print and exit on a bad file
+        mesh = meshio.vtu.read(str(path))
+    except Exception as err:  # meshio's ReadError, or what its XML or zlib parser met
+        raise SceneError(f"{path}: not a readable VTU file ({type(err).__name__}: "
+                         f"{str(err).strip()}); a run writes each one whole, so it was "
+                         "damaged afterwards, or is from another program") from err
     pd = mesh.point_data
+    missing = [k for k in ("velocity", "pressure", "density", "mass", "kind") if k not in pd]
+    if missing:
+        raise SceneError(f"{path}: not a sphwave snapshot (no {', '.join(missing)})")
     fd = {k: float(np.ravel(v)[0]) for k, v in mesh.field_data.items()}
     return Snapshot(fd.get("time", float("nan")), mesh.points[:, [0, 2]].copy(),
                     pd["velocity"][:, [0, 2]].copy(), pd["pressure"].copy(),
