@@ -140,9 +140,7 @@ def _validate(args: argparse.Namespace) -> int:
 
 def _study(args: argparse.Namespace) -> int:
     overrides = list(args.overrides)
-    if overrides and overrides[0].endswith(".toml"):  # `study accuracy CASE.toml ...`
-        args.case = overrides.pop(0)
-    overrides += [f"resolution.dp={args.dp}"] if args.dp else []
+    overrides += [f"resolution.dp={args.dp}"] if getattr(args, "dp", None) else []
     scene = load_scene(args.case, overrides)
     if args.which == "accuracy":
         return _accuracy(args, scene)
@@ -219,29 +217,34 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("-o", "--output", help="image or movie file")
     render.add_argument("--xlim", type=float, nargs=2, metavar=("X0", "X1"), help="zoom (m)")
     render.set_defaults(func=_render)
-    study = _add_analysis_commands(sub)
-    _add_threads(run, bench, study)
+    studies = _add_analysis_commands(sub)
+    _add_threads(run, bench, *studies)
     return parser
 
 
-def _add_analysis_commands(sub) -> argparse.ArgumentParser:
+def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
     validate = sub.add_parser("validate", help="compare a run's gauges with solitary theory")
     validate.add_argument("outdir", help="a run's output directory")
     validate.set_defaults(func=_validate)
 
     study = sub.add_parser("study", help="studies: plate-positions, accuracy (a ladder)")
-    study.add_argument("which", choices=["plate-positions", "accuracy"])
-    study.add_argument("overrides", nargs="*", help="scene overrides")
-    study.add_argument("--case", default="cases/solitary_plate.toml")
-    study.add_argument("--dp", type=float, help="particle spacing (m), e.g. 0.01 for 20 ppd")
-    study.add_argument("--ppd", type=float, nargs="+", default=[10, 20],
-                       help="accuracy: particles per depth of each rung")
-    study.add_argument("--positions", nargs="+", default=["A", "B", "C", "D"],
-                       choices=["A", "B", "C", "D"])
-    study.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
-    study.add_argument("--quiet", "-q", action="store_true")
-    study.set_defaults(func=_study)
-    return study
+    kinds = study.add_subparsers(dest="which", required=True, metavar="STUDY")
+    positions = kinds.add_parser("plate-positions", help="the seed's plate at positions A-D")
+    positions.add_argument("--case", default="cases/solitary_plate.toml")
+    positions.add_argument("--dp", type=float, help="particle spacing (m), e.g. 0.01 for 20 ppd")
+    positions.add_argument("--positions", nargs="+", default=["A", "B", "C", "D"],
+                           choices=["A", "B", "C", "D"])
+    ladder = kinds.add_parser("accuracy", help="one scene at several resolutions")
+    ladder.add_argument("case", nargs="?", default="cases/solitary_plate.toml",
+                        help="scene file (default cases/solitary_plate.toml)")
+    ladder.add_argument("--ppd", type=float, nargs="+", default=[10, 20],
+                        help="particles per depth of each rung")
+    for p in (positions, ladder):
+        p.add_argument("overrides", nargs="*", help="scene overrides")
+        p.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
+        p.add_argument("--quiet", "-q", action="store_true")
+        p.set_defaults(func=_study)
+    return positions, ladder
 
 
 def _add_threads(*parsers) -> None:

@@ -583,14 +583,23 @@ def apply_overrides(
     return out
 
 
+CASES = Path(__file__).resolve().parent / "cases"  # the scenes that come with sphwave
+
+
 def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
-    """Read a TOML scene file, apply ``overrides`` and validate."""
+    """Read a TOML scene file, apply ``overrides`` and validate. A path `cases/NAME.toml`
+    that does not exist from here is the scene of that name that comes with sphwave (so the
+    README's commands work from any folder after `pip install`)."""
     path = Path(path)
+    if not path.exists() and path.parent == Path("cases") and (CASES / path.name).is_file():
+        path = CASES / path.name
     try:
         with path.open("rb") as fh:
             data = tomllib.load(fh)
     except FileNotFoundError:
-        raise SceneError(f"{path}: scene file not found") from None
+        shipped = ", ".join(f"cases/{p.name}" for p in sorted(CASES.glob("*.toml")))
+        raise SceneError(f"{path}: scene file not found (the scenes that come with sphwave: "
+                         f"{shipped})") from None
     except OSError as err:
         raise SceneError(f"{path}: cannot read scene file ({err})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:

@@ -52,7 +52,7 @@ PLATELESS = FLUME  # the flume case has no [plate]
     [
         (["run", "nope.toml"], "nope.toml"),
         (["run", FLUME, "--end-time", "-1"], "--end-time"),
-        (["validate", "{tmp}"], "not a run"),
+        (["validate", "{tmp}"], "not a sphwave run folder"),
         (["gauges", "{tmp}", "--x", "1", "--point", "1", "2", "3"], "--point"),
         (["gauges", "{tmp}", "--x", "1", "-o", "{tmp}/g.txt"], ".csv or .h5"),
         (["render", "{tmp}", "--xlim", "2", "1"], "--xlim"),
@@ -79,3 +79,20 @@ def test_overrides_to_a_command_without_a_scene_are_refused(tmp_path, capsys):
         main(["validate", str(tmp_path), "time.end=3"])
     assert stop.value.code == 2
     assert "takes no scene overrides: time.end=3" in capsys.readouterr().err
+
+
+def test_the_shipped_cases_are_found_from_any_folder(tmp_path, monkeypatch, capsys):
+    """After `pip install`, `cases/NAME.toml` names the scene that comes with sphwave when
+    there is no such file here; a missing one lists those that come with it."""
+    from sphwave.scene import load_scene
+
+    monkeypatch.chdir(tmp_path)
+    assert load_scene("cases/solitary_plate.toml").name == "solitary_plate"
+    assert main(["run", "cases/no_such.toml"]) == 2
+    assert "cases/dam_break.toml" in capsys.readouterr().err
+
+
+def test_each_study_has_its_own_flags(capsys):
+    with pytest.raises(SystemExit):
+        main(["study", "accuracy", "--positions", "B"])  # a flag of the other study
+    assert "unrecognized arguments: --positions" in capsys.readouterr().err

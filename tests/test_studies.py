@@ -55,7 +55,7 @@ def test_accuracy_ladder_rows_are_the_rungs_runs(tmp_path):
     assert_image(tmp_path / "accuracy.png")
 
 
-TINY_PLATE = ('name = "p"\n[domain]\nlength = 2.5\n[resolution]\ndp = 0.04\n'
+TINY_PLATE = ('name = "p"\n[domain]\nlength = 2.5\n[resolution]\ndp = 0.05\n'
               '[wavemaker]\nheight = 0.03\n[time]\nend = 2.2\n[gauges]\n'
               'x = [0.8, 1.4, 2.0]\n[plate]\nstart = 1.0\nlength = 0.8\n'
               'thickness = 0.04\n[output]\nvtu = false\n')

@@ -27,8 +27,13 @@ def crest(time: np.ndarray, eta: np.ndarray) -> Crest:
 
 
 def celerity(x: np.ndarray, crest_times: np.ndarray) -> float:
-    """Crest speed from a least-squares line x = c t + x0 through the gauges' crest times."""
-    slope, _ = np.polyfit(np.asarray(crest_times), np.asarray(x), 1)
+    """Crest speed from a least-squares line x = c t + x0 through the gauges' crest times;
+    NaN when fewer than two distinct finite times."""
+    t, x = np.asarray(crest_times, dtype=float), np.asarray(x, dtype=float)
+    ok = np.isfinite(t)
+    if ok.sum() < 2 or np.ptp(t[ok]) == 0.0:
+        return float("nan")
+    slope, _ = np.polyfit(t[ok], x[ok], 1)
     return float(slope)
 
 

@@ -30,13 +30,7 @@ def gauge_metrics(outdir: str | Path) -> dict:
     g = scene.fluid.gravity
     c1 = first_order_celerity(height, depth, g)
     window = 2.0 / (first_order_k(height, depth) * c1)
-    passed = [j for j in range(len(x)) if _passed(t, eta[:, j], window)]
-    if not passed:
-        raise SceneError(f"{outdir}: the wave has not passed any gauge by t = {t[-1]:.4g} s "
-                         f"(gauges at x = {', '.join(f'{v:g}' for v in x)} m; a crest and "
-                         f"{window:.3g} s after it are needed): nothing to compare yet")
-    not_reached = [float(x[j]) for j in range(len(x)) if j not in passed]
-    x, eta = x[passed], eta[:, passed]
+    not_reached = [float(x[j]) for j in range(len(x)) if not _passed(eta[:, j])]
     gauges = []
     for j, xj in enumerate(x):
         cr = crest(t, eta[:, j])
@@ -51,14 +45,15 @@ def gauge_metrics(outdir: str | Path) -> dict:
             "trailing_height": trailing_height(t, eta[:, j], 2.0 * window),
         })
     times = np.array([gi["crest_time"] for gi in gauges])
-    c_meas = celerity(x, times) if len(x) > 1 else float("nan")
+    ok = np.array([float(v) not in not_reached for v in x]) & np.isfinite(times)
+    c_meas = celerity(x[ok], times[ok]) if ok.sum() > 1 else float("nan")
     travel = float(times[-1] - times[0]) if len(x) > 1 else float("nan")
     metrics = {
         "scene": scene.name, "dp": scene.resolution.dp,
         "particles_per_depth": depth / scene.resolution.dp, "H": height, "h": depth,
         "gauges": gauges, "celerity": c_meas, "celerity_first_order": c1,
         "travel_time_first_to_last": travel,
-        "celerity_first_to_last": float((x[-1] - x[0]) / travel) if len(x) > 1 else travel,
+        "celerity_first_to_last": float((x[-1] - x[0]) / travel) if travel else float("nan"),
         "celerity_grimshaw": grimshaw_celerity(height, depth, g),
         "celerity_error_first_order": c_meas / c1 - 1.0,
     }
@@ -94,13 +89,14 @@ def _gauge_records(outdir: Path):
     return scene, x, t, eta
 
 
-def _passed(t: np.ndarray, eta: np.ndarray, window: float) -> bool:
-    """Whether a gauge's record holds the crest and `window` after it."""
+def _passed(eta: np.ndarray) -> bool:
+    """Whether the crest has passed a gauge: the record's highest sample lies inside it and
+    the surface has fallen below half of it since."""
     finite = np.isfinite(eta)
     if finite.sum() < 3:
         return False
     i = int(np.nanargmax(eta))
-    return 0 < i < len(eta) - 1 and t[-1] >= t[i] + window
+    return 0 < i < len(eta) - 1 and eta[i] > 0.0 and bool(np.any(eta[i:] < 0.5 * eta[i]))
 
 
 def seed_comparison(outdir: str | Path, metrics: dict) -> dict | None:
@@ -122,6 +118,11 @@ def write_validation(outdir: str | Path) -> dict:
     from sphwave.analysis.plots import plot_gauges_vs_theory
 
     metrics = gauge_metrics(outdir)
+    if len(metrics["not_reached"]) == len(metrics["gauges"]):
+        raise SceneError(f"{outdir}: the wave has not passed any gauge by the end of the run "
+                         f"(gauges at x = {', '.join(f'{v:g}' for v in metrics['not_reached'])}"
+                         " m; a crest, and the surface below half of it after): nothing to "
+                         "compare with theory yet")
     seed = seed_comparison(outdir, metrics)
     if seed is not None:
         metrics["seed_table_2"] = seed
@@ -143,6 +144,6 @@ def summary(metrics: dict) -> str:
                  f"last gauge, theory {metrics['celerity_first_order']:.4f} m/s "
                  f"({100 * metrics['celerity_first_to_last_error']:+.2f} %)")
     if metrics.get("not_reached"):
-        lines.append("  not yet passed by the wave (left out): x = "
+        lines.append("  not yet passed by the wave (their figures are not crests): x = "
                      + ", ".join(f"{v:g}" for v in metrics["not_reached"]) + " m")
     return "\n".join(lines)
