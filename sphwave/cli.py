@@ -59,11 +59,29 @@ def _scene_and_outdir(args: argparse.Namespace):
             raise SceneError("run: give a scene file (CASE.toml) or --resume OUTDIR")
         scene = load_scene(args.case, args.overrides)
         outdir = Path(args.output) if args.output else Path("outputs") / scene.name
+        for section in _added_sections(args.case, args.overrides):
+            print(f"sphwave: note: the overrides add a [{section}] section that "
+                  f"{args.case} does not have", file=sys.stderr)
     if args.end_time is not None:
         if args.end_time <= 0:
             raise SceneError(f"--end-time = {args.end_time}: must be > 0")
         scene = replace(scene, time=replace(scene.time, end=args.end_time))
     return scene, outdir
+
+
+def _added_sections(case: str, overrides: list[str]) -> list[str]:
+    """The sections the overrides create (`plate.position=D` on a flume without a plate)."""
+    import tomllib
+
+    from sphwave.scene import CASES
+
+    path = Path(case)
+    if not path.exists():
+        path = CASES / path.name
+    with path.open("rb") as fh:
+        have = set(tomllib.load(fh))
+    named = {o.split("=", 1)[0].split(".", 1)[0] for o in overrides}
+    return sorted(named - have - {"name"})
 
 
 @contextlib.contextmanager
