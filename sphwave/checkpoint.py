@@ -3,9 +3,10 @@
 `OUTDIR/checkpoint.h5` holds the solver's state as it stands between two steps (every
 particle array in its present order, the rates of the last evaluation, the cell and pair
 lists and the positions at the last sort, so that the next steps sum in the same order), the
-time, step and dt, every event's schedule and accumulated state (`state()` / `restore()` on
-the events that have one), the time series so far, and the resolved scene. A run resumed
-from it (`sphwave run --resume OUTDIR`) is bit for bit the uninterrupted run.
+time, step and dt, every event's schedule and accumulated state (`checkpoint_state()` and
+`restore_checkpoint()` on the events that have one), the time series so far, and the
+resolved scene. A run resumed from it (`sphwave run --resume OUTDIR`) is bit for bit the
+uninterrupted run.
 
 The watchdog's last good state is not kept (it is only written when the watchdog trips); a
 run stopped while settling (time.settle) starts again from the beginning.
@@ -65,7 +66,7 @@ def save(sim, path: Path, scene_text: str) -> None:
             g = f.create_group(f"events/{name}")
             if isinstance(event.schedule, TimeInterval):
                 g.attrs["next_time"] = event.schedule.next_time()
-            for key, value in getattr(event, "state", dict)().items():
+            for key, value in getattr(event, "checkpoint_state", dict)().items():
                 g[key] = np.asarray(value)
 
 
@@ -97,8 +98,8 @@ def restore(sim, path: Path) -> None:
                 continue
             if "next_time" in g.attrs and isinstance(event.schedule, TimeInterval):
                 event.schedule._next = float(g.attrs["next_time"])
-            if hasattr(event, "restore"):
-                event.restore({key: g[key][()] for key in g})
+            if hasattr(event, "restore_checkpoint"):
+                event.restore_checkpoint({key: g[key][()] for key in g})
 
 
 def checkpoint_scene(outdir: str | Path):

@@ -50,6 +50,9 @@ class _Timed:
     def __call__(self, sim) -> None:
         self._call(sim)
 
+    def __getattr__(self, name: str):  # the event's own attributes (a series, its state)
+        return getattr(self._event, name)
+
     def close(self, sim) -> None:
         close = getattr(self._event, "close", None)
         if close is not None:

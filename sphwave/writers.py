@@ -36,10 +36,10 @@ class VTUSeries:
         self.entries.append((s.t, name))
         write_pvd(self.directory / f"{self.prefix}.pvd", self.entries)
 
-    def state(self) -> dict:
+    def checkpoint_state(self) -> dict:
         return {"times": np.array([t for t, _ in self.entries], dtype=np.float64)}
 
-    def restore(self, state: dict) -> None:
+    def restore_checkpoint(self, state: dict) -> None:
         self.entries = [(float(t), f"{self.prefix}_{i:06d}.vtu")
                         for i, t in enumerate(state["times"])]
 

@@ -146,7 +146,7 @@ def check_dam_break_front(tracker, dp_over_a):
 
 def test_dam_break_front_short(tmp_path):
     scene = load_scene(CASES / "dam_break.toml",
-                       ["resolution.dp=0.00973", "time.end=0.27", "output.vtu=false"])
+                       [f"resolution.dp={A / 15!r}", "time.end=0.27", "output.vtu=false"])
     tracker = FrontTracker()
     sim, mass0 = run(scene, tmp_path, {"front": tracker})
     energy, _ = assert_invariants(sim, mass0, tmp_path, rho_band=0.03)

@@ -36,11 +36,11 @@ class EnergyBudget:
                "piston_work": self.work, "piston_force": force}
         self.series.append("energy", row, self.UNITS)
 
-    def state(self) -> dict:
+    def checkpoint_state(self) -> dict:
         last = () if self._last is None else self._last
         return {"work": self.work, "last": np.array(last, dtype=np.float64)}
 
-    def restore(self, state: dict) -> None:
+    def restore_checkpoint(self, state: dict) -> None:
         self.work = float(state["work"])
         last = state["last"]
         self._last = (float(last[0]), float(last[1])) if len(last) else None
