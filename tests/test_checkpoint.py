@@ -109,3 +109,14 @@ def test_resume_refuses_a_folder_without_a_checkpoint_and_a_case_beside_it(tmp_p
     assert "no checkpoint.h5 there" in capsys.readouterr().err
     assert main(["run", "cases/dam_break.toml", "--resume", str(tmp_path)]) == 2
     assert "give no CASE" in capsys.readouterr().err
+
+
+def test_sigterm_stops_cleanly_with_status_143_and_resumes(uninterrupted, tmp_path):
+    proc = start(tmp_path)
+    wait_for_checkpoint(proc, tmp_path, 60)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143, err
+    assert "stopped by SIGTERM" in err
+    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    assert_same_run(uninterrupted, tmp_path)
