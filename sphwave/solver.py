@@ -137,8 +137,11 @@ class Solver:
     def reset_walls(self) -> None:
         """Wall densities from their ghost nodes (physics/boundary.py)."""
         p = self.particles
+        reset = p.rho.copy()
         wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start, self.grid,
-                     self.kernel, self.solids.plate, self.solids.ghosted, self.scheme.walls)
+                     self.kernel, self.solids.plate, self.solids.ghosted, self.scheme.walls,
+                     reset)
+        p.rho[:] = reset
 
     def stable_dt(self) -> float:
         return stable_dt(self.out.acc, self.out.visc_rate, self.particles.kind, self.kernel.h,

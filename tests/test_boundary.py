@@ -6,7 +6,6 @@ import pytest
 from sphwave.build import build_solver
 from sphwave.geometry import mirror_offsets
 from sphwave.particles import FIXED, FLUID, MOVING
-from sphwave.physics.boundary import wall_density
 from sphwave.scene import scene_from_dict
 
 DP = 0.02
@@ -60,8 +59,7 @@ def test_ghost_density_extrapolates_a_linear_field_exactly():
     p.rho[fluid] = field(p.pos[fluid])
     p.mass[fluid] = p.rho[fluid] * DP * DP
     before = p.rho.copy()
-    wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, s.cell_start, s.grid, s.kernel,
-                 s.solids.plate, s.solids.ghosted, s.scheme.walls)
+    s.reset_walls()  # (physics/boundary.py's wall_density, as the solver calls it)
     ghost_z = (p.pos + p.mirror)[:, 1]
     deep = walls & (ghost_z < 0.2 - 2.0 * s.kernel.h)  # full support by construction
     above = walls & (p.pos[:, 1] > 0.2 + 2.0 * s.kernel.h)  # no fluid near the ghost

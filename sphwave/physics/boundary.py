@@ -59,10 +59,13 @@ class ModifiedDBC(NamedTuple):
 
 @njit(cache=True, parallel=True)
 def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate,
-                 ghosted: int, mdbc: ModifiedDBC):
-    """Set rho of every particle of a ghosted kind (bit k of `ghosted` for kind k,
-    Solids.ghosted) that has a ghost node (mirror != 0) whose support is full, from the
-    fluid there; the others keep theirs. `plate` is the thin plate's visibility or None."""
+                 ghosted: int, mdbc: ModifiedDBC, out):
+    """Into `out` (a copy of rho on entry), the density of every particle of a ghosted kind
+    (bit k of `ghosted` for kind k, Solids.ghosted) that has a ghost node (mirror != 0) whose
+    support is full, from the fluid there; the others keep theirs. `plate` is the thin
+    plate's visibility or None. Every ghost reads the densities before the reset: writing
+    into rho itself raced (a ghost's sum over solids read walls that another thread was
+    resetting), and runs on two threads did not repeat bit for bit."""
     h = kern.h
     inv_h = 1.0 / h
     supp2 = 4.0 * h * h
@@ -92,7 +95,7 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
                     m = add_moments(m, vw, mw, dx, dz)
         if filled < mdbc.full:
             continue  # near the free surface: keep the density from continuity
-        rho[a] = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+        out[a] = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
 
 
 @njit(cache=True, inline="always")
