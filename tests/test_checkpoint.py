@@ -1,6 +1,12 @@
 """Checkpoints and clean stops: a run killed (kill -9) or interrupted (SIGINT) and resumed
 from its checkpoint ends exactly as the uninterrupted run, in every particle array and every
-time-series dataset; a resumed run resumed again too."""
+time-series dataset; a resumed run resumed again too.
+
+Every run here is its own process, after a warm-up process has filled Numba's cache: a
+function compiled fresh and the same function loaded from the cache can differ in the last
+bit (the first accelerations of this scene by 1 ulp, 9e-16 m/s^2: docs/notebook.md), so the
+runs compared must all run the cached code, as a run and its resume do after the first run
+of an installation."""
 
 from __future__ import annotations
 
@@ -24,10 +30,19 @@ CASE = ["cases/solitary_flume_short.toml", "resolution.dp=0.05", "time.end=0.6",
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def sphwave(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    done = subprocess.run([sys.executable, "-m", "sphwave.cli", *args], cwd=ROOT,
+                          capture_output=True, text=True, timeout=600)
+    assert not check or done.returncode == 0, done.stderr
+    return done
+
+
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
+    sphwave("run", *CASE, "-q", "--max-steps", "45", "-o",  # every kernel compiled, cached
+            str(tmp_path_factory.mktemp("warm")))
     out = tmp_path_factory.mktemp("whole")
-    assert main(["run", *CASE, "-q", "-o", str(out)]) == 0
+    sphwave("run", *CASE, "-q", "-o", str(out))
     return out
 
 
@@ -80,12 +95,12 @@ def test_killed_run_resumes_bit_for_bit(uninterrupted, tmp_path):
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL
-    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    sphwave("run", "--resume", str(tmp_path), "-q")
     assert_same_run(uninterrupted, tmp_path)
 
 
 def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterrupted,
-                                                                        tmp_path, capsys):
+                                                                        tmp_path):
     proc = start(tmp_path)
     wait_for_checkpoint(proc, tmp_path, 40)
     proc.send_signal(signal.SIGINT)
@@ -98,10 +113,10 @@ def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterru
     datasets(tmp_path / "timeseries.h5")  # the outputs so far open in their readers
     read_pvd(tmp_path / "particles.pvd")
     # resumed for a few steps only, then resumed again to the end
-    assert main(["run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37)]) == 0
-    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    sphwave("run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37))
+    again = sphwave("run", "--resume", str(tmp_path), "-q")
     assert_same_run(uninterrupted, tmp_path)
-    assert "resumed at t =" in capsys.readouterr().err
+    assert "resumed at t =" in again.stderr
 
 
 def test_resume_refuses_a_folder_without_a_checkpoint_and_a_case_beside_it(tmp_path, capsys):
@@ -118,5 +133,5 @@ def test_sigterm_stops_cleanly_with_status_143_and_resumes(uninterrupted, tmp_pa
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err
     assert "stopped by SIGTERM" in err
-    assert main(["run", "--resume", str(tmp_path), "-q"]) == 0
+    sphwave("run", "--resume", str(tmp_path), "-q")
     assert_same_run(uninterrupted, tmp_path)
