@@ -8,8 +8,7 @@ time, step and dt, every event's schedule and accumulated state (`checkpoint_sta
 resolved scene. A run resumed from it (`sphwave run --resume OUTDIR`) is bit for bit the
 uninterrupted run.
 
-The watchdog's last good state is not kept (it is only written when the watchdog trips); a
-run stopped while settling (time.settle) starts again from the beginning.
+A run stopped while settling (time.settle) starts again from the beginning.
 """
 
 from __future__ import annotations

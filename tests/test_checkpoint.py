@@ -135,3 +135,23 @@ def test_sigterm_stops_cleanly_with_status_143_and_resumes(uninterrupted, tmp_pa
     assert "stopped by SIGTERM" in err
     sphwave("run", "--resume", str(tmp_path), "-q")
     assert_same_run(uninterrupted, tmp_path)
+
+
+def test_the_watchdogs_last_good_state_survives_a_checkpoint(tmp_path):
+    """A resumed run that trips reports the same last good state as the run would have."""
+    from sphwave.checkpoint import NAME, restore
+    from sphwave.run import make_simulation
+    from sphwave.scene import load_scene
+
+    scene = load_scene(CASE[0], CASE[1:])
+    sim = make_simulation(scene, tmp_path, max_steps=25, progress=False)
+    sim.run()
+    t, step, particles, press = sim.callbacks["watchdog"].last_good
+    again = make_simulation(scene, tmp_path, progress=False, resume=True)
+    assert (tmp_path / NAME).exists() and again.steps == 25
+    t2, step2, particles2, press2 = again.callbacks["watchdog"].last_good
+    assert (t2, step2) == (t, step) and step == 20  # (it checks every 10 steps)
+    assert np.array_equal(press2, press)
+    for name, value in vars(particles).items():
+        assert np.array_equal(getattr(particles2, name), value), name
+    restore(again, tmp_path / NAME)  # (restoring twice is harmless)

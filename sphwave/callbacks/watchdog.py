@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from sphwave.io.vtu import write_vtu
-from sphwave.particles import FLUID
+from sphwave.particles import FLUID, Particles
 
 
 class InstabilityError(RuntimeError):
@@ -58,6 +58,22 @@ class Watchdog:
             self.last_good = (s.t, s.steps, s.particles.copy(), s.press.copy())
             return
         raise InstabilityError(self._report(s, what, bad))
+
+    def checkpoint_state(self) -> dict:
+        """The last good state, so that a resumed run that trips reports the same one."""
+        if self.last_good is None:
+            return {}
+        t, step, p, press = self.last_good
+        return {"t": t, "step": step, "press": press,
+                **{f"p_{k}": v for k, v in vars(p).items()}}
+
+    def restore_checkpoint(self, state: dict) -> None:
+        if "t" not in state:
+            self.last_good = None
+            return
+        arrays = {k[2:]: v for k, v in state.items() if k.startswith("p_")}
+        self.last_good = (float(state["t"]), int(state["step"]), Particles(**arrays),
+                          state["press"])
 
     def _report(self, s, what: str, bad: np.ndarray) -> str:
         p = s.particles
