@@ -211,8 +211,8 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
         vmax = _larger_rate(track, vmax, h * v_dot_r * inv_r2eta, r2 < supp2 and see == 1.0)
         pf = -mb * (pa + p_rho2[b])
         pf += artificial_term(artificial, mb, inv_rho_sum, v_dot_r, inv_r2eta)
-        # each term from 0, then one add per accumulator: the sums' dependency chains, not
-        # the arithmetic, bound this loop (a chain of adds into ax waited on each other)
+        # each term from 0, then one add per accumulator (measured: no faster than adding
+        # each term in turn; kept because it reads as the sum it is)
         rx, rz = repulsion_term(repulsion, 0.0, 0.0, rep[b] * see, r2, dx, dz)
         lx, lz = laminar_term(laminar, 0.0, 0.0, mb, inv_rho_sum, r_dot_gw, inv_r2eta, du, dw)
         ax += pf * gx + rx + lx
