@@ -18,7 +18,7 @@ from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.scene import Scene, SceneError
+from sphwave.scene import Scene, SceneError, goring_piston
 from sphwave.scheme import DensityFloor, Scheme, Solids
 from sphwave.solver import Solver
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
@@ -51,9 +51,9 @@ def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
 
 def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:
     """The wavemaker's prescribed motion (None: the piston stands still)."""
-    wm, d, fl = scene.wavemaker, scene.domain, scene.fluid
+    wm = scene.wavemaker
     if wm is not None and wm.kind == "goring_piston":
-        return GoringPiston(wm.height, d.depth, fl.gravity, wm.klambda)
+        return goring_piston(scene)
     if wm is not None and wm.kind == "impulsive":
         return ImpulsivePiston(wm.speed, wm.duration)
     return None

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import re
 import signal
 import sys
@@ -17,6 +16,7 @@ from sphwave.scene import SceneError, load_scene
 def _run(args: argparse.Namespace) -> int:
     from sphwave.callbacks import InstabilityError
     from sphwave.run import make_simulation
+    from sphwave.simulation import stopping_on_signals
 
     scene, outdir = _scene_and_outdir(args)
     sim = make_simulation(scene, outdir, args.max_steps, progress=not args.quiet,
@@ -28,7 +28,7 @@ def _run(args: argparse.Namespace) -> int:
           + (f" (resumed at t = {sim.t:.6g} s, step {sim.steps})" if args.resume else ""),
           file=sys.stderr)
     try:
-        with _stopping_on_signals(sim):
+        with stopping_on_signals(sim):
             sim.run(resumed=args.resume is not None)
     except InstabilityError as err:
         print(f"sphwave: run stopped: {err}", file=sys.stderr)
@@ -82,20 +82,6 @@ def _added_sections(case: str, overrides: list[str]) -> list[str]:
         have = set(tomllib.load(fh))
     named = {o.split("=", 1)[0].split(".", 1)[0] for o in overrides}
     return sorted(named - have - {"name"})
-
-
-@contextlib.contextmanager
-def _stopping_on_signals(sim):
-    """SIGINT and SIGTERM end the run cleanly after the step in progress (Simulation.run)."""
-    def stop(signum, frame):
-        sim.stop_signal = signum
-
-    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -167,7 +153,7 @@ def _study(args: argparse.Namespace) -> int:
     if scene.plate is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the study needs a [plate] and a [wavemaker] table")
     outroot = Path(args.output) if args.output else Path("outputs") / f"study_{scene.name}"
-    rows = plate_positions(scene, outroot, args.positions, progress=not args.quiet)
+    rows = plate_positions(scene, outroot, args.positions, not args.quiet, **_where(args))
     print((outroot / "study.md").read_text())
     print(f"wrote {outroot}/study.csv, study.md, study.json and the plots ({len(rows)} runs)")
     return 0
@@ -179,8 +165,28 @@ def _accuracy(args: argparse.Namespace, scene) -> int:
     if scene.gauges is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the accuracy study needs [gauges] and a [wavemaker]")
     outroot = Path(args.output) if args.output else Path("outputs") / f"accuracy_{scene.name}"
-    accuracy_ladder(scene, args.ppd, outroot, progress=not args.quiet)
+    accuracy_ladder(scene, args.ppd, outroot, not args.quiet, **_where(args))
     print((outroot / "accuracy.md").read_text())
+    return 0
+
+
+def _where(args: argparse.Namespace) -> dict:
+    """Where a study's runs go (studies/executors.py): in turn, or on Dask."""
+    return {"workers": args.workers, "scheduler": args.scheduler, "threads": args.threads}
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from sphwave.studies.sweep import parse_axes, sweep
+
+    axes = parse_axes(list(args.overrides))
+    outroot = Path(args.output) if args.output else \
+        Path("outputs") / f"sweep_{Path(args.case).stem}"
+    rows = sweep(args.case, axes, outroot, args.zip, args.plot, not args.quiet,
+                 **_where(args))
+    print((outroot / "sweep.md").read_text())
+    stopped = sum(r["status"] != "ok" for r in rows)
+    print(f"wrote {outroot}/sweep.csv, sweep.md, sweep.json and sweep.png ({len(rows)} runs"
+          f"{f', {stopped} stopped by the watchdog' if stopped else ''})")
     return 0
 
 
@@ -262,7 +268,31 @@ def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
         p.add_argument("--output", "-o", help="output root (default outputs/study_<name>)")
         p.add_argument("--quiet", "-q", action="store_true")
         p.set_defaults(func=_study)
-    return positions, ladder
+    sweep = sub.add_parser(
+        "sweep", help="a parameter sweep: every combination of key=v1,v2,... lists",
+        description="Run CASE for every combination of the listed values (key=v1,v2,...; "
+                    "a key with one value is fixed), each in OUTROOT/<key=value,...>, and "
+                    "write sweep.csv/.md/.json and sweep.png. Runs already complete for the "
+                    "same resolved scene are not run again.")
+    sweep.add_argument("case", help="scene file, e.g. cases/solitary_flume_short.toml")
+    sweep.add_argument("overrides", nargs="*", metavar="key=v1,v2,...",
+                       help="the swept keys and their values")
+    sweep.add_argument("--zip", action="store_true",
+                       help="take the lists in step (the i-th values together), not every "
+                            "combination")
+    sweep.add_argument("--plot", metavar="METRIC",
+                       help="the metric sweep.png shows (default: the first gauge's crest)")
+    sweep.add_argument("--output", "-o", help="output root (default outputs/sweep_<case>)")
+    sweep.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+    sweep.set_defaults(func=_sweep)
+    for p in (positions, ladder, sweep):
+        p.add_argument("--workers", type=int, metavar="N",
+                       help="run on a local Dask cluster of N worker processes, each run "
+                            "with cores / N Numba threads (default: one run at a time here)")
+        p.add_argument("--scheduler", metavar="ADDRESS",
+                       help="submit the runs to a running Dask scheduler, e.g. "
+                            "tcp://host:8786")
+    return positions, ladder, sweep
 
 
 def _add_threads(*parsers) -> None:
@@ -303,6 +333,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"{args.command} takes no scene overrides: {' '.join(overrides)}")
     if overrides:
         args.overrides = [*args.overrides, *overrides]
+    from sphwave.studies.runs import StudyInterrupted
+
     try:
         if getattr(args, "threads", None) is not None:
             _set_threads(args.threads)
@@ -310,6 +342,13 @@ def main(argv: list[str] | None = None) -> int:
     except SceneError as err:
         print(f"sphwave: error: {err}", file=sys.stderr)
         return 2
+    except StudyInterrupted as err:  # the run in progress wrote its checkpoint
+        print(f"sphwave: study {err}; run the same command again to go on (finished runs "
+              "are kept, the interrupted one resumes from its checkpoint)", file=sys.stderr)
+        return 128 + err.signum
+    except KeyboardInterrupt:  # between runs, or before a run's time loop began
+        print("sphwave: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -19,7 +19,7 @@ import numpy as np
 
 from sphwave.boundaries import EndWall, FlatBed, Piston, Plate, SlopingBed
 from sphwave.boundaries.polyline import nearest_points
-from sphwave.particles import FLUID, Particles
+from sphwave.particles import FLUID, GHOST_RAISE, GHOST_RESET, NO_GHOST, Particles
 from sphwave.physics.eos import TaitEOS
 
 
@@ -67,7 +67,8 @@ class Lattice:
         # V = m / rho = dp^2: the lattice starts in equilibrium
         return Particles(pos=pos, vel=np.zeros_like(pos), rho=rho, mass=rho * self.dp * self.dp,
                          kind=np.full(n, kind, dtype=np.int8), pos0=pos.copy(),
-                         pid=np.arange(n, dtype=np.int64), mirror=np.zeros_like(pos))
+                         pid=np.arange(n, dtype=np.int64), mirror=np.zeros_like(pos),
+                         ghost=np.full(n, NO_GHOST, dtype=np.int8))
 
 
 @dataclass(frozen=True)
@@ -107,23 +108,29 @@ class Flume:
                 return z
         return float(self.bed.height(np.array([x]))[0])
 
-    def in_plate(self, pos: np.ndarray) -> np.ndarray:
-        """Mask of points past the first layer of plate particles on either face."""
-        if self.plate is None:
-            return np.zeros(len(pos), dtype=bool)
-        return self.plate.inside(pos)
+    # a fluid centre this far behind a solid's surface has escaped (Flume.escaped): three
+    # quarters of its lattice cell inside the solid, half-way to the first layer's centres.
+    # Healthy runs keep every centre in front of the surfaces (issue 22: 0.17 dp or more at
+    # 10 ppd), so the margin is for motion within a step, not for a slow leak
+    ESCAPE_DEPTH = 0.25  # in spacings
+
+    def penetrations(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        """(solids, points): how far each point lies behind each solid's surface (m; 0 in
+        front), solids in the order of `boundaries`."""
+        return np.array([b.penetration(pos, piston_x) for b in self.boundaries])
 
     def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         """How far each point lies behind the solids' surfaces (m; 0 in the fluid's space),
         the deepest over all solids (each solid's `penetration`)."""
-        return np.maximum.reduce([b.penetration(pos, piston_x) for b in self.boundaries])
+        return self.penetrations(pos, piston_x).max(axis=0)
 
-    def outside(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
-        """Mask of points beyond the first layer of a wall: out of the tank."""
-        half = 0.5 * self.dp
-        return ((pos[:, 0] < piston_x - half) | (pos[:, 0] > self.length + half)
-                | (self.bed.penetration(pos) > half)
-                | ~np.isfinite(pos).all(axis=1))
+    def escaped(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
+        """Mask of points more than ESCAPE_DEPTH spacings behind a solid's surface (the bed,
+        the piston's face, the end wall, a plate's faces), or not finite."""
+        finite = np.isfinite(pos).all(axis=1)
+        deep = np.zeros(len(pos), dtype=bool)
+        deep[finite] = self.penetration(pos[finite], piston_x) > self.ESCAPE_DEPTH * self.dp
+        return deep | ~finite
 
     def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:
         """Which particles an image shows (fluid and solids, without the thin plate's ghost
@@ -159,7 +166,10 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
     ghosted = [k for b in flume.boundaries if b.ghosted for k in b.kinds]
     walls = np.isin(particles.kind, ghosted)
     particles.mirror[walls] = mirror_offsets(particles.pos[walls], flume.wet_outline())
-    particles.mirror[flume.piston.dynamic_zone(particles, 2.0 * coefh * dp)] = 0.0
+    particles.ghost[walls] = GHOST_RESET
+    piston = flume.piston
+    particles.ghost[piston.own_particles(particles)] = NO_GHOST
+    particles.ghost[piston.foot(particles, 2.0 * coefh * dp)] = GHOST_RAISE
     return particles, flume
 
 

@@ -17,6 +17,11 @@ MOVING = 2  # the piston
 PLATE_TOP = 3  # plate boundary particles seen only by the fluid above the plate
 PLATE_BOTTOM = 4  # ... and only by the fluid below it
 
+# a wall particle's ghost-node rule under ModifiedDBC (physics/boundary.py)
+NO_GHOST = 0  # density by continuity only
+GHOST_RESET = 1  # density reset to the ghost node's value
+GHOST_RAISE = 2  # raised to the ghost's value, never lowered (the bed at the piston's foot)
+
 
 @dataclass
 class Particles:
@@ -31,6 +36,7 @@ class Particles:
     pos0: np.ndarray  # (n, 2) initial position (moving boundaries move relative to it)
     pid: np.ndarray
     mirror: np.ndarray  # (n, 2) a wall particle's offset to its ghost node (physics/boundary.py)
+    ghost: np.ndarray  # int8, the ghost-node rule: NO_GHOST, GHOST_RESET or GHOST_RAISE
 
     @property
     def n(self) -> int:

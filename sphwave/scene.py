@@ -21,7 +21,7 @@ from typing import Any
 
 import tomli_w
 
-from sphwave.wavemaker import GoringPiston, ImpulsivePiston
+from sphwave.wavemaker import THEORIES, GoringPiston, ImpulsivePiston
 
 Parser = Callable[[str, Any], Any]
 
@@ -208,9 +208,13 @@ class Physics:
     # Monaghan's (1994) short-range force from a thin plate's particles (physics/repulsion.py);
     # only computed when the scene has a thin plate
     plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
-    # the same force from the bed, the end wall and the piston: for impulsive and steep
-    # pistons, where the dynamic boundary lets fluid in (docs/validation.md, Hard cases)
+    # the same force from the bed and the end wall (and a piston that does not move): for
+    # impulsive and steep pistons, where the dynamic boundary lets fluid in (docs/validation.md,
+    # Hard cases)
     wall_repulsion: str = _choice("none", "none", "lennard_jones")
+    # ... and from a moving piston's particles: without it the fluid crossed the stopped
+    # piston's face (0.08 dp in the main job at 10 ppd; docs/method.md, "Wall repulsion")
+    piston_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
     # wall particles' density: "dbc" by continuity only (the seed; Crespo et al. 2007), "mdbc"
     # also reset every filter_every steps from the fluid at a mirrored ghost node (English et
     # al. 2021; physics/boundary.py). mdbc by default: the seed's drifts
@@ -239,6 +243,10 @@ class Wavemaker:
     kind: str = _choice("goring_piston", "goring_piston", "impulsive", "none")
     height: float = _float(0.024, "> 0")
     klambda: float = _float(3.8, "> 0")
+    # the solitary wave whose profile and celerity the Goring paddle follows (wavemaker.py)
+    theory: str = _choice("boussinesq", *THEORIES)
+    count: int = _int(1, ">= 1")  # waves, one after another ...
+    spacing: float = _float(0.0, ">= 0")  # ... this many seconds apart (0: one wave's duration)
     speed: float = _float(0.2, "> 0")  # impulsive: piston speed [m/s] from t = 0 ...
     duration: float = _float(1.0, "> 0")  # ... for this long [s]
 
@@ -387,6 +395,12 @@ def _cross_check(s: Scene) -> None:
             s.wavemaker.height,
             f"must be < domain.depth ({d.depth:g})",
         )
+    if (w := s.wavemaker) and w.kind == "goring_piston" and 0.0 < w.spacing:
+        one = GoringPiston(w.height, d.depth, s.fluid.gravity, w.klambda, w.theory).duration
+        if w.spacing < one:
+            raise _invalid("wavemaker.spacing", w.spacing,
+                           f"must be 0 or >= one wave's paddle motion, {one:.4g} s (shorter, "
+                           "the waves overlap at the paddle)")
     if p := s.plate:
         if p.length < dp:
             raise _invalid("plate.length", p.length,
@@ -474,7 +488,14 @@ def _piston_stroke(s: Scene) -> float:
         return 0.0
     if w.kind == "impulsive":
         return ImpulsivePiston(w.speed, w.duration).stroke
-    return GoringPiston(w.height, s.domain.depth, s.fluid.gravity, w.klambda).stroke
+    return goring_piston(s).stroke
+
+
+def goring_piston(s: Scene) -> GoringPiston:
+    """The scene's Goring paddle (wavemaker.py)."""
+    w = s.wavemaker
+    return GoringPiston(w.height, s.domain.depth, s.fluid.gravity, w.klambda, w.theory,
+                        w.count, w.spacing)
 
 
 def _check_bed(s: Scene) -> None:
@@ -546,7 +567,8 @@ def _lists(value: Any) -> Any:
     return [_lists(v) for v in value] if isinstance(value, tuple) else value
 
 
-def _parse_value(text: str) -> Any:
+def parse_value(text: str) -> Any:
+    """An override's value as TOML reads it (a bare word stays a string)."""
     try:
         return tomllib.loads("v = " + text)["v"]
     except tomllib.TOMLDecodeError:
@@ -577,7 +599,7 @@ def apply_overrides(
                     raise _type_error(section, "a table", table)
             if parts[-1] not in _keys(cls):
                 raise _unknown(".".join(parts), cls, section)
-            table[parts[-1]] = _parse_value(value.strip())
+            table[parts[-1]] = parse_value(value.strip())
         except SceneError as err:
             raise SceneError(f"override {text!r}: {err}") from None
     return out

@@ -11,7 +11,9 @@ files flushed) however the run ends, so nothing already computed is lost.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import signal
 from typing import Protocol
 
 from sphwave.solver import Solver
@@ -95,3 +97,18 @@ class Simulation:
     def particle_steps_per_second(self) -> float:
         steps = self.steps - self._first_step
         return steps * self.solver.particles.n / self.wall_time if self.wall_time else math.nan
+
+
+@contextlib.contextmanager
+def stopping_on_signals(sim: Simulation):
+    """SIGINT and SIGTERM end the run cleanly after the step in progress (Simulation.run)
+    while in this block (main thread only, where Python delivers signals)."""
+    def stop(signum, frame):
+        sim.stop_signal = signum
+
+    old = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)

@@ -138,7 +138,7 @@ class Solver:
         """Wall densities from their ghost nodes (physics/boundary.py)."""
         p = self.particles
         reset = p.rho.copy()
-        wall_density(p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start, self.grid,
+        wall_density(p.pos, p.mirror, p.ghost, p.rho, p.mass, p.kind, self.cell_start, self.grid,
                      self.kernel, self.solids.plate, self.solids.ghosted, self.scheme.walls,
                      reset)
         p.rho[:] = reset

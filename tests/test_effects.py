@@ -82,11 +82,16 @@ def _lj_solver(wall_repulsion, drop=0.0):
 
 
 def test_wall_repulsion_is_named_by_the_scene():
-    """Absent by default (no plate: no repulsion at all); named, it comes from the bed, the
-    end wall and the piston only."""
+    """Absent by default in a tank with no plate and a piston that stands still; named, it
+    comes from the bed, the end wall and the piston. A moving piston repels by default
+    (`physics.piston_repulsion`), and only it."""
     assert _lj_solver("none")[0].scheme.repulsion is None
     rep = _lj_solver("lennard_jones")[0].scheme.repulsion
     assert rep.kinds == (1 << FIXED) | (1 << MOVING) and not rep.kinds & (1 << PLATE_TOP)
+    tank = {"domain": {"length": 0.4}, "resolution": {"dp": 0.02}, "wavemaker": {}}
+    assert build_solver(scene_from_dict(tank)).scheme.repulsion.kinds == 1 << MOVING
+    off = build_solver(scene_from_dict({**tank, "physics": {"piston_repulsion": "none"}}))
+    assert off.scheme.repulsion is None
 
 
 def test_wall_repulsion_acts_only_closer_than_dp():

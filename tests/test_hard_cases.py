@@ -42,8 +42,7 @@ def assert_invariants(sim, mass0, outdir, rho_band):
     f = p.kind == FLUID
     assert np.isfinite(p.pos).all() and np.isfinite(p.vel).all() and np.isfinite(p.rho).all()
     assert math.fsum(p.mass[f]) == mass0
-    assert not s.flume.outside(p.pos[f], s.piston_x()).any()
-    assert not s.flume.in_plate(p.pos[f]).any()
+    assert not s.flume.escaped(p.pos[f], s.piston_x()).any()
     with h5py.File(Path(outdir) / "timeseries.h5") as h5:
         rho_min, rho_max = h5["diagnostics/rho_min"][:], h5["diagnostics/rho_max"][:]
         work = h5["energy/piston_work"][:] if "energy" in h5 else np.zeros(1)
@@ -201,21 +200,23 @@ def test_impulsive_piston_short(tmp_path):
     """The piston jumps to 0.2 m/s (Froude 0.14) at t = 0: a water-hammer pressure pulse
     rho c0 u ~ 2.8 kPa runs through the tank; the run must stay bounded."""
     scene = impulsive_scene("time.end=1.5", "resolution.dp=0.02")
-    # Measured 2026-12-16: 16.8 % of W = 30.8 J/m dissipated; with the fluid moved by 1e-12 m,
-    # 16.87 and 16.81 %. Width: 2 points for measuring W plus five times that 0.07-point
-    # spread.
-    check_piston_case(scene, tmp_path, dissipated=0.168, width=0.025)
+    # Measured 2026-12-16 with the bed at the piston's foot raised to its ghost density (issue
+    # 22): 14.4 % of W = 30.5 J/m dissipated; with the fluid moved by 1e-12 m, 14.39 and
+    # 14.35 % (before: 16.8 % of 30.8 J/m, the bed there on continuity, clamped at rho0 after
+    # the stop). Width: 2 points for measuring W plus five times that 0.07-point spread.
+    check_piston_case(scene, tmp_path, dissipated=0.144, width=0.025)
 
 
 @pytest.mark.slow
 def test_impulsive_piston_full(tmp_path):
     """20 ppd to 6 s, with the walls' Lennard-Jones force the scene names (without it the
     watchdog stopped it at 2.63 s, a fluid particle in the piston's first column). Measured
-    2026-12-16 (XSPH by the midpoint rule, Verlet density update): W = 27.69 J/m, gain
-    23.45 J/m, drift 0.16 J/m: 4.40 J/m (15.9 %) dissipated, density 987-1027 kg/m^3 (17.0 %
-    before the XSPH change, 18.6 % with the seed's density update). Width: 2 points for
-    measuring W, and 0.5 for round-off (five times the short case's spread)."""
-    check_piston_case(impulsive_scene(), tmp_path, dissipated=0.159, width=0.025)
+    2026-12-16 with the bed at the piston's foot raised to its ghost density (issue 22): W =
+    27.60 J/m, 12.8 % dissipated (before: W = 27.69 J/m, gain 23.45 J/m, drift 0.16 J/m,
+    4.40 J/m or 15.9 %; 17.0 % before the XSPH change, 18.6 % with the seed's density
+    update). Width: 2 points for measuring W, and 0.5 for round-off (five times the short
+    case's spread)."""
+    check_piston_case(impulsive_scene(), tmp_path, dissipated=0.128, width=0.025)
 
 
 @pytest.mark.slow

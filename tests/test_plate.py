@@ -71,9 +71,10 @@ def watch_crossings(sim) -> CrossingWatch | None:
 
 
 def inside_plate(sim):
-    """Fluid particles past the first layer of plate particles (see Flume.in_plate)."""
+    """Fluid particles whose centre lies behind one of the plate's faces (Plate.penetration;
+    the watchdog allows a quarter spacing, this allows none)."""
     p = sim.solver.particles
-    return int(sim.solver.flume.in_plate(p.pos[p.kind == FLUID]).sum())
+    return int((sim.solver.flume.plate.penetration(p.pos[p.kind == FLUID]) > 0.0).sum())
 
 
 @pytest.fixture(scope="module", params=[0.02, 0.01])

@@ -50,7 +50,7 @@ def test_no_particle_leaves_and_mass_is_exact(tank):
     sim, mass0, _ = tank
     p = sim.solver.particles
     f = p.kind == FLUID
-    assert not sim.solver.flume.outside(p.pos[f]).any()
+    assert not sim.solver.flume.escaped(p.pos[f]).any()
     assert math.fsum(p.mass[f]) == mass0
 
 

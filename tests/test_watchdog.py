@@ -66,15 +66,53 @@ def test_penetration_is_the_depth_behind_the_nearest_solid_surface():
     np.testing.assert_allclose(depth, list(points.values()), rtol=0, atol=1e-15)
 
 
-def test_diagnostics_record_the_deepest_penetration(tmp_path):
-    scene = scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.04},
-                             "time": {"end": 0.02}, "output": {"vtu": False}})
-    sim = make_simulation(scene, tmp_path, progress=False)
+def _lowest_fluid_at(sim, z):
+    """Moves the lowest fluid particle to height z; returns its id."""
     p = sim.solver.particles
     lowest = np.flatnonzero(p.kind == 0)[np.argmin(p.pos[p.kind == 0, 1])]
-    p.pos[lowest, 1] = -0.04 / 3  # a third of a spacing below the bed
+    p.pos[lowest, 1] = z
+    return int(p.pid[lowest])
+
+
+def _tiny_run(tmp_path):
+    scene = scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.04},
+                             "time": {"end": 0.02}, "output": {"vtu": False}})
+    return make_simulation(scene, tmp_path, progress=False)
+
+
+def test_diagnostics_record_the_deepest_penetration(tmp_path):
+    """A fifth of a spacing below the bed: inside the watchdog's allowance (a quarter), so the
+    run goes on, and the diagnostic reads the depth."""
+    sim = _tiny_run(tmp_path)
+    _lowest_fluid_at(sim, -0.04 / 5)
     sim.run()
     with h5py.File(tmp_path / "timeseries.h5") as h5:
         depth = h5["diagnostics/max_penetration"]
         assert depth.attrs["units"] == "m"
-        assert depth[0] == pytest.approx(0.04 / 3, abs=1e-15)
+        assert depth[0] == pytest.approx(0.04 / 5, abs=1e-15)
+        assert h5["diagnostics/escaped"][0] == 0
+
+
+def test_watchdog_stops_a_particle_a_third_of_a_spacing_inside_the_bed(tmp_path):
+    sim = _tiny_run(tmp_path)
+    pid = _lowest_fluid_at(sim, -0.04 / 3)
+    with pytest.raises(InstabilityError) as err:
+        sim.run()
+    msg = str(err.value)
+    assert f"id {pid}, is 13.3 mm (0.33 dp) behind the bed's surface" in msg, msg
+    assert "allowed: 0.25 dp = 10 mm" in msg and "at step 0" in msg
+
+
+def test_watchdog_names_the_solid_a_particle_is_in(tmp_path):
+    """Behind the end wall's face by 0.3 dp, and inside the plate through its top face."""
+    scene = scene_from_dict({"domain": {"length": 1.0}, "resolution": {"dp": 0.02},
+                             "plate": {"position": "B", "start": 0.4, "length": 0.2},
+                             "time": {"end": 0.01}, "output": {"vtu": False}})
+    for where, (x, z), name in (("wall", (1.0 + 0.006, 0.05), "end wall"),
+                                ("plate", (0.5, 0.1 - 0.007), "plate")):
+        sim = make_simulation(scene, tmp_path / where, progress=False)
+        p = sim.solver.particles
+        i = np.flatnonzero(p.kind == 0)[0]
+        p.pos[i] = x, z
+        with pytest.raises(InstabilityError, match=f"behind the {name}'s surface"):
+            sim.run()

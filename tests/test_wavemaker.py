@@ -1,5 +1,6 @@
 """Goring piston: stroke, rest at start, and velocity = dX/dt."""
 
+import numpy as np
 import pytest
 
 from sphwave.wavemaker import GoringPiston
@@ -23,3 +24,70 @@ def test_velocity_is_derivative_of_position():
 def test_motion_ends():
     p = GoringPiston(height=0.024, depth=0.2)
     assert p.velocity(p.duration + 1.0) < 1e-3 * p.velocity(p.lam / p.celerity)
+
+
+# Each theory's solitary wave, written here from the references (wavemaker.py's docstring):
+# (k, c) for H, h, g.
+THEORY = {
+    "boussinesq": lambda H, h, g: ((3 * H / (4 * h**3)) ** 0.5, (g * (h + H)) ** 0.5),
+    "rayleigh": lambda H, h, g: ((3 * H / (4 * h**2 * (h + H))) ** 0.5, (g * (h + H)) ** 0.5),
+    "kdv": lambda H, h, g: ((3 * H / (4 * h**3)) ** 0.5, (g * h) ** 0.5 * (1 + H / (2 * h))),
+}
+
+
+@pytest.mark.parametrize("theory", sorted(THEORY))
+@pytest.mark.parametrize("height", [0.024, 0.08])
+def test_paddle_displaces_the_theory_s_wave_volume(theory, height):
+    """h times the stroke against the integral of eta = H sech^2(k x) over x (scipy's quad),
+    within 0.1 %: with k lambda = 3.8 the paddle travels (1 + tanh 3.8) / 2 = 99.95 % of the
+    exact 2 H / (k h)."""
+    from scipy.integrate import quad
+
+    h, g = 0.2, 9.81
+    k, _ = THEORY[theory](height, h, g)
+    volume, _ = quad(lambda x: height / np.cosh(k * x) ** 2, -40 / k, 40 / k)
+    p = GoringPiston(height=height, depth=h, theory=theory)
+    assert p.position(p.duration + 20.0) * h == pytest.approx(volume, rel=1e-3)
+
+
+@pytest.mark.parametrize("theory", sorted(THEORY))
+def test_paddle_follows_the_ode_with_its_theory_s_wave(theory):
+    """X(t) against a Runge-Kutta solution of dX/dt = c eta(X, t) / (h + eta(X, t)) with
+    that theory's eta = H sech^2(k (c t - X - lambda)) and c, to 1e-7 of the stroke (the
+    integrator's tolerance)."""
+    from scipy.integrate import solve_ivp
+
+    big, h, g = 0.06, 0.2, 9.81
+    k, c = THEORY[theory](big, h, g)
+    lam = 3.8 / k
+
+    def rate(t, x):
+        eta = big / np.cosh(k * (c * t - x[0] - lam)) ** 2
+        return [c * eta / (h + eta)]
+
+    p = GoringPiston(height=big, depth=h, theory=theory)
+    ts = np.linspace(0.0, p.duration, 9)
+    sol = solve_ivp(rate, (0.0, ts[-1]), [0.0], t_eval=ts, rtol=1e-10, atol=1e-12)
+    assert [p.position(t) for t in ts] == pytest.approx(sol.y[0], abs=1e-7 * p.stroke)
+    assert p.celerity == pytest.approx(c, rel=1e-14) and p.k == pytest.approx(k, rel=1e-14)
+
+
+def test_waves_one_after_another():
+    """Two waves 6 s apart: the second starts from rest at 6 s, and the piston ends two
+    strokes on; before the second start the motion is the first wave's alone."""
+    one = GoringPiston(height=0.024, depth=0.2)
+    two = GoringPiston(height=0.024, depth=0.2, count=2, spacing=6.0)
+    for t in (0.0, 1.0, 3.0, 6.0):
+        assert two.position(t) == one.position(t) and two.velocity(t) == one.velocity(t)
+    assert two.position(7.5) == pytest.approx(one.position(7.5) + one.position(1.5), rel=1e-15)
+    assert two.position(40.0) == pytest.approx(2 * one.position(40.0), rel=1e-12)
+    assert two.duration == pytest.approx(6.0 + one.duration)
+
+
+def test_scene_refuses_an_unknown_theory_and_overlapping_waves():
+    from sphwave.scene import SceneError, scene_from_dict
+
+    with pytest.raises(SceneError, match="wavemaker.theory.*boussinesq.*rayleigh.*kdv"):
+        scene_from_dict({"wavemaker": {"theory": "stokes"}})
+    with pytest.raises(SceneError, match="wavemaker.spacing = 1.*one wave's paddle motion"):
+        scene_from_dict({"wavemaker": {"count": 2, "spacing": 1.0}})

@@ -8,6 +8,7 @@ Every boundary has:
     force (physics/repulsion.py);
   - `particles(lattice)`: its particles on the flume's lattice (geometry.py);
   - `takes(pos)`: the fluid lattice points that lie in it (removed when the flume is built);
+  - `name`: what a message calls it ("bed", "piston", ...);
   - `penetration(pos, piston_x)`: how far each point lies behind its surface (0 in front);
   - `drawn(pos, kind)`: which of its particles an image shows.
 The flume (geometry.py) assembles a bed (flat, or sloping), the piston, the end wall and an

@@ -37,6 +37,7 @@ class SlopingBed(Wall):
 
     profile: np.ndarray
     dp: float
+    name = "sloping bed"
 
     @property
     def length(self) -> float:

@@ -40,6 +40,7 @@ class Plate:
     visibility: ThinPlate | None  # the thin-plate rule (None on the bed)
     dp: float
     layers: int
+    name = "plate"
 
     @classmethod
     def on_lattice(cls, start: float, length: float, z_bottom: float, z_top: float,
@@ -119,15 +120,6 @@ class Plate:
         """The fluid lattice points of the removed rows over the plate's columns."""
         x, z = pos[:, 0], pos[:, 1]
         return (x >= self.columns[0]) & (x <= self.columns[-1]) & np.isin(z, self.removed)
-
-    def inside(self, pos: np.ndarray) -> np.ndarray:
-        """Points past the first layer of plate particles on either face (between its
-        columns' centres)."""
-        bottom, top = self.faces
-        half = 0.5 * self.dp
-        x, z = pos[:, 0], pos[:, 1]
-        return (x >= self.columns[0]) & (x <= self.columns[-1]) & (z > bottom + half) \
-            & (z < top - half)
 
     def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         """Depth inside the plate's box (its effective faces and end faces): the distance to

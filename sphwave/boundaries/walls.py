@@ -34,6 +34,7 @@ class FlatBed(Wall):
     """The bed z = 0 under the whole flume (and under the end wall)."""
 
     length: float
+    name = "bed"
 
     def particles(self, lattice) -> list[Particles]:
         xs = np.concatenate([lattice.cols, self.length + lattice.outward])
@@ -58,6 +59,7 @@ class EndWall(Wall):
     """The vertical wall at x = L, from the bed to the top of the flume."""
 
     length: float
+    name = "end wall"
 
     def particles(self, lattice) -> list[Particles]:
         return [lattice.solid(self.length + lattice.outward, lattice.walls_z, FIXED)]
@@ -77,15 +79,23 @@ class Piston(Wall):
     passing over the bed costs nothing). `hold(t)` keeps it where it is at t, at rest, until
     `release()` (settling.py).
 
-    With ModifiedDBC, the piston and the bed within one kernel support of its stroke keep
-    the dynamic boundary (no ghost node, `dynamic_zone`): with ghost resets there, fluid
-    leaked into the bed at the foot of the decelerating piston (measured, docs/method.md)."""
+    With ModifiedDBC, a moving piston keeps the dynamic boundary (no ghost node), and the bed
+    within one kernel support of its stroke (`foot`) is only raised to its ghost's density,
+    never lowered (GHOST_RAISE, physics/boundary.py): reset, it let fluid in at the foot of
+    the decelerating piston; never reset, the fluid crept into it after the stop
+    (docs/method.md)."""
 
     motion: GoringPiston | ImpulsivePiston | None = None
     held_at: float | None = None  # the position it is held at (None: it follows its motion)
     # its particles' indices, for the kind array they were found in (a sort makes a new one)
     _moving: tuple = field(default=(None, None), repr=False, compare=False)
     kinds = (MOVING,)
+    name = "piston"
+
+    @property
+    def repulsion_key(self) -> str:
+        """A moving piston's own scene key for Monaghan's force; a still one is a wall."""
+        return "piston_repulsion" if self.motion is not None else "wall_repulsion"
 
     def particles(self, lattice) -> list[Particles]:
         zs = np.concatenate([-lattice.outward[::-1], lattice.walls_z])
@@ -123,13 +133,18 @@ class Piston(Wall):
         particles.pos[m, 0] = particles.pos0[m, 0] + self.motion.position(t)
         particles.vel[m, 0] = self.motion.velocity(t)
 
-    def dynamic_zone(self, particles: Particles, reach: float) -> np.ndarray:
-        """The wall particles that keep the dynamic boundary: the piston and the bed within
-        `reach` of its stroke (none without motion)."""
+    def own_particles(self, particles: Particles) -> np.ndarray:
+        """Its particles, when it moves (none without motion: then it is a wall like the
+        others)."""
         if self.motion is None:
             return np.zeros(particles.n, dtype=bool)
-        near = (particles.kind == FIXED) & (particles.pos[:, 0] < self.stroke + reach)
-        return (particles.kind == MOVING) | near
+        return particles.kind == MOVING
+
+    def foot(self, particles: Particles, reach: float) -> np.ndarray:
+        """The bed particles within `reach` of its stroke (none without motion)."""
+        if self.motion is None:
+            return np.zeros(particles.n, dtype=bool)
+        return (particles.kind == FIXED) & (particles.pos[:, 0] < self.stroke + reach)
 
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 0] < 0.0

@@ -11,13 +11,14 @@ from sphwave.probes import energies
 
 
 class Diagnostics:
-    """Mass, energies, dt, max speed, density range, escaped particles and the deepest
-    penetration of the fluid into a solid (Flume.penetration) -> /diagnostics."""
+    """Mass, energies, dt, max speed, density range, the count of escaped particles
+    (Flume.escaped) and the deepest penetration of the fluid into a solid (Flume.penetration)
+    -> /diagnostics."""
 
     UNITS = {"time": "s", "dt": "s", "mass": "kg/m", "kinetic_energy": "J/m",
              "potential_energy": "J/m", "elastic_energy": "J/m", "wall_elastic_energy": "J/m",
              "max_speed": "m/s", "rho_min": "kg/m^3",
-             "rho_max": "kg/m^3", "outside": "1", "max_penetration": "m"}
+             "rho_max": "kg/m^3", "escaped": "1", "max_penetration": "m"}
 
     def __init__(self, series: TimeSeriesFile, schedule) -> None:
         self.series = series
@@ -37,9 +38,9 @@ class Diagnostics:
             "elastic_energy": (m * s.eos.elastic_energy(rho)).sum(),
             "wall_elastic_energy": (p.mass[~f] * s.eos.elastic_energy(p.rho[~f])).sum(),
             "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
-            "outside": float(s.flume.outside(p.pos[f], s.piston_x()).sum()),
+            "escaped": float(s.flume.escaped(p.pos[f], s.piston_x()).sum()),
             # the deepest fluid centre behind any solid surface: a slow leak shows here long
-            # before the watchdog's test (past the first layer of boundary particles) trips
+            # before the watchdog's test (Flume.escaped, a quarter spacing deep) trips
             "max_penetration": float(s.flume.penetration(p.pos[f], s.piston_x()).max()),
         }
         self.series.append("diagnostics", row, self.UNITS)

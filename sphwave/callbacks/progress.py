@@ -28,7 +28,7 @@ class Progress:
         eta = wall * (1.0 - frac) / frac if frac > 0 else math.inf
         bar = "#" * int(30 * frac)
         line = (f"{self.label}[{bar:<30}] t = {s.t:8.4f}/{sim.stop_time:g} s  step {s.steps:7d}  "
-                f"dt {s.dt:.2e} s  {rate / 1e6:5.2f} M particle-steps/s  ETA {_hms(eta)}")
+                f"dt {s.dt:.2e} s  {rate / 1e6:5.2f} M particle-steps/s  ETA {hms(eta)}")
         tty = getattr(self.stream, "isatty", lambda: False)()
         self.stream.write(("\r" + line) if tty else (line + "\n"))
         self.stream.flush()
@@ -44,7 +44,8 @@ class Progress:
             self.stream.write("\n")
 
 
-def _hms(seconds: float) -> str:
+def hms(seconds: float) -> str:
+    """h:mm:ss, or --:-- when not finite."""
     if not math.isfinite(seconds):
         return "--:--"
     m, s = divmod(int(seconds), 60)

@@ -16,7 +16,8 @@ class InstabilityError(RuntimeError):
 
 class Watchdog:
     """Stops a run that goes bad, on by default: a NaN/Inf position, velocity or density, a
-    fluid particle out of the tank or inside the plate, a density outside
+    fluid particle's centre more than a quarter spacing behind a solid's surface (the bed,
+    the piston's face, the end wall, a plate's faces: Flume.escaped), a density outside
     [rho0 (1 - band), rho0 (1 + band)], or dt below time.dt_min. It keeps a copy of the
     last state that passed, writes it as `last_good_state.vtu` in `directory` when it trips,
     and raises InstabilityError naming the step, the time, the worst particles and their
@@ -37,10 +38,9 @@ class Watchdog:
         if not finite.all():
             return "non-finite position, velocity or density", ~finite
         fluid = p.kind == FLUID
-        out = fluid & (solver.flume.outside(p.pos, solver.piston_x())
-                       | solver.flume.in_plate(p.pos))
-        if out.any():
-            return "fluid particles left the tank or entered a solid", out
+        inside = fluid & solver.flume.escaped(p.pos, solver.piston_x())
+        if inside.any():
+            return self._deepest(solver, inside), inside
         rho0 = solver.eos.rho0
         off = fluid & (np.abs(p.rho / rho0 - 1.0) > self.band)
         if off.any():
@@ -50,6 +50,18 @@ class Watchdog:
             return (f"time step collapsed to {solver.dt:.3g} s (< time.dt_min = "
                     f"{self.dt_min:g} s)"), np.zeros(p.n, dtype=bool)
         return "", np.zeros(p.n, dtype=bool)
+
+    @staticmethod
+    def _deepest(solver, inside: np.ndarray) -> str:
+        """Names the deepest of the `inside` particles, its depth and the solid it is in."""
+        flume, p = solver.flume, solver.particles
+        depth = flume.penetrations(p.pos[inside], solver.piston_x())
+        solid, i = np.unravel_index(np.argmax(depth), depth.shape)
+        d, dp = depth[solid, i], flume.dp
+        return (f"fluid particles entered a solid: the deepest, id {p.pid[inside][i]}, is "
+                f"{d * 1e3:.3g} mm ({d / dp:.2f} dp) behind the "
+                f"{flume.boundaries[solid].name}'s surface (allowed: "
+                f"{flume.ESCAPE_DEPTH:g} dp = {flume.ESCAPE_DEPTH * dp * 1e3:.3g} mm)")
 
     def __call__(self, sim) -> None:
         s = sim.solver

@@ -21,15 +21,21 @@ boundary, so that a wall never pulls the fluid towards itself.
 
 Between resets (every `every` steps, the density filter's period) the walls keep the dynamic
 boundary's continuity equation, and with it its stiff response to fluid pressing on them: the
-reset removes the slow drift, not the fast repulsion. Two places keep the continuity value:
-  - near the free surface (where sum V W over the fluid and the solids at the ghost is
-    < `full`): there the ghost value copies the surface particles' density noise into the
-    wall, which then pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h)
-    at the wall-surface corners within 0.1 s when every wall took its ghost value);
-  - the piston and the bed within one kernel support of its stroke (Piston.dynamic_zone,
-    boundaries/walls.py): reset from the fluid at the foot of the decelerating piston,
-    which sits below hydrostatic, they let fluid into the bed there (A at 10 ppd), where
-    the dynamic boundary's piston, compressed by its own push, holds it out.
+reset removes the slow drift, not the fast repulsion. Near the free surface (where sum V W
+over the fluid and the solids at the ghost is < `full`) the walls keep the continuity value:
+there the ghost value copies the surface particles' density noise into the wall, which then
+pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h) at the wall-surface
+corners within 0.1 s when every wall took its ghost value).
+
+A moving piston keeps the dynamic boundary, and the bed within one kernel support of its
+stroke (Piston.foot, boundaries/walls.py) is only raised to its ghost's value, never lowered
+(GHOST_RAISE, particles.py). The fluid at the foot of a decelerating piston sits below
+hydrostatic: reset from it, the bed there let fluid in. On continuity alone, clamped at rho0
+while that fluid was in tension, it never regained its hydrostatic density (continuity only
+raises a wall's density while fluid moves towards it) and the fluid over it crept in
+(docs/method.md). The piston's own particles are not raised: by the free surface the ghost's
+noise, kept at its highs, built up in them (+5 kPa by 9 s at 20 ppd) and drove a current.
+
 The thin plate keeps its own ghost rows (physics/plate.py).
 """
 
@@ -42,7 +48,7 @@ from numba import njit, prange
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import CellGrid, cell_index, column_range
-from sphwave.particles import FLUID
+from sphwave.particles import FLUID, GHOST_RAISE, NO_GHOST
 from sphwave.physics.mls import NO_MOMENTS, add_moments, linear_fit
 from sphwave.physics.plate import visible
 
@@ -58,11 +64,12 @@ class ModifiedDBC(NamedTuple):
 
 
 @njit(cache=True, parallel=True)
-def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate,
-                 ghosted: int, mdbc: ModifiedDBC, out):
+def wall_density(pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel,
+                 plate, ghosted: int, mdbc: ModifiedDBC, out):
     """Into `out` (a copy of rho on entry), the density of every particle of a ghosted kind
-    (bit k of `ghosted` for kind k, Solids.ghosted) that has a ghost node (mirror != 0) whose
-    support is full, from the fluid there; the others keep theirs. `plate` is the thin
+    (bit k of `ghosted` for kind k, Solids.ghosted) that has a ghost node (`ghost` not
+    NO_GHOST) whose support is full, from the fluid there: the ghost's value (GHOST_RESET) or
+    the larger of it and its own (GHOST_RAISE); the others keep theirs. `plate` is the thin
     plate's visibility or None. Every ghost reads the densities before the reset: writing
     into rho itself raced (a ghost's sum over solids read walls that another thread was
     resetting), and runs on two threads did not repeat bit for bit."""
@@ -70,8 +77,7 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
     inv_h = 1.0 / h
     supp2 = 4.0 * h * h
     for a in prange(pos.shape[0]):
-        if (ghosted >> kind[a]) & 1 == 0 or (mirror[a, 0] == 0.0
-                                                    and mirror[a, 1] == 0.0):
+        if (ghosted >> kind[a]) & 1 == 0 or ghost[a] == NO_GHOST:
             continue  # not a wall, or a wall with no ghost node
         xg = pos[a, 0] + mirror[a, 0]
         zg = pos[a, 1] + mirror[a, 1]
@@ -95,7 +101,8 @@ def wall_density(pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern:
                     m = add_moments(m, vw, mw, dx, dz)
         if filled < mdbc.full:
             continue  # near the free surface: keep the density from continuity
-        out[a] = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+        value = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+        out[a] = max(value, rho[a]) if ghost[a] == GHOST_RAISE else value
 
 
 @njit(cache=True, inline="always")

@@ -16,29 +16,27 @@ the table:
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import replace
 from pathlib import Path
 
 from sphwave.analysis.plate import position_metrics
 from sphwave.analysis.validate import gauge_metrics
 from sphwave.io.tables import write_table
-from sphwave.run import make_simulation
 from sphwave.scene import Scene
+from sphwave.studies.executors import run_all
+from sphwave.studies.runs import RunSpec
 
 
-def _rung(scene: Scene, ppd: float, outdir: Path, progress: bool) -> dict:
+def _rung(scene: Scene, ppd: float, outroot: Path) -> RunSpec:
     dp = scene.domain.depth / ppd
     scene = replace(scene, name=f"{scene.name}_ppd{ppd:g}",
                     resolution=replace(scene.resolution, dp=dp))
-    sim = make_simulation(scene, outdir, progress=progress)
-    start = time.perf_counter()
-    sim.run()
-    wall = time.perf_counter() - start
-    row = {"ppd": ppd, "dp": dp, "particles": sim.solver.particles.n, "steps": sim.steps,
-           "wall_s": wall}
-    row.update(_plate_values(outdir, scene) if scene.plate else _theory_errors(outdir))
-    return row
+    return RunSpec(scene, outroot / f"ppd{ppd:g}", {"ppd": ppd, "dp": dp}, rung_metrics)
+
+
+def rung_metrics(outdir: Path, scene: Scene) -> dict:
+    """A plate's values (self-convergence), or a flume's errors against theory."""
+    return _plate_values(outdir, scene) if scene.plate else _theory_errors(outdir)
 
 
 def _theory_errors(outdir: Path) -> dict:
@@ -59,18 +57,23 @@ def _plate_values(outdir: Path, scene: Scene) -> dict:
     return row
 
 
-def accuracy_ladder(scene: Scene, ppds: list[float], outroot: Path,
-                    progress: bool = True) -> list[dict]:
+def accuracy_ladder(scene: Scene, ppds: list[float], outroot: Path, progress: bool = True,
+                    workers: int | None = None, scheduler: str | None = None,
+                    threads: int | None = None) -> list[dict]:
+    """Run the rungs (executors.run_all: in turn, or on Dask) and write the table and plot."""
     outroot.mkdir(parents=True, exist_ok=True)
-    rows = []
-    for ppd in sorted(ppds):
-        rows.append(_rung(scene, ppd, outroot / f"ppd{ppd:g}", progress))
-        _finish(rows, outroot)
+    specs = [_rung(scene, ppd, outroot) for ppd in sorted(ppds)]
+    rows = run_all(specs, workers, scheduler, progress, threads)
+    _finish(rows, outroot)
     return rows
 
 
 def _finish(rows: list[dict], outroot: Path) -> None:
-    values = [k for k in rows[0]  # a plate's
+    """Orders of convergence, the table and the plot; a value a stopped rung lacks is nan."""
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    for r in rows:
+        r.update({k: math.nan for k in keys if k not in r})
+    values = [k for k in keys  # a plate's
               if k.startswith(("crest_x", "peak_")) and "_error" not in k]
     for k in values:  # self-convergence against the finest rung
         for r in rows:
@@ -85,7 +88,8 @@ def _finish(rows: list[dict], outroot: Path) -> None:
                 [r[k] for r in rows[-3:]], [r["ppd"] for r in rows[-3:]])
     shown = [*values, *(c for k in errors for c in (k, f"order_{k}"))]
     shown += [f"richardson_order_{k}" for k in values if len(rows) >= 3]
-    write_table(rows, outroot, "accuracy", ["ppd", "particles", "steps", "wall_s", *shown],
+    write_table(rows, outroot, "accuracy", ["ppd", "status", "particles", "steps", "wall_s",
+                                             *shown],
                 "Errors are relative; order_X is the observed order of X from the rung above. "
                 "Reference: theory (crest H, celerity sqrt(g(h+H)), sech^2 shape) for a "
                 "flume; the finest rung for a plate (richardson_order_X: from the three "
