@@ -103,6 +103,24 @@ def cloud_for(output: Output, snapshot: Snapshot) -> Cloud:
                            output.grid)
 
 
+def _refuse_inside_solids(fl, xs: np.ndarray, pts: np.ndarray) -> None:
+    """A surface gauge must lie between the piston's furthest face and the end wall, and a
+    point probe in front of every solid surface (the piston taken at its furthest)."""
+    lo = fl.piston.stroke
+    for x in xs:
+        if not lo < x < fl.length:
+            raise SceneError(f"--x {x:g}: inside a solid; a surface gauge must lie between "
+                             f"the piston's furthest face ({lo:.4g} m) and the end wall "
+                             f"({fl.length:g} m)")
+    if len(pts):
+        depth = fl.penetrations(pts, lo)
+        for (px, pz), behind in zip(pts, depth.T, strict=True):
+            if behind.max() > 0.0:
+                name = fl.boundaries[int(np.argmax(behind))].name
+                raise SceneError(f"--point {px:g} {pz:g}: {behind.max():.3g} m behind the "
+                                 f"{name}'s surface; a probe must lie in the fluid's space")
+
+
 def extract_gauges(outdir: str | Path, x: Sequence[float],
                    points: Sequence[tuple[float, float]] = (),
                    plate: bool = False) -> dict[str, np.ndarray]:
@@ -117,6 +135,7 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
         raise SceneError(f"{outdir}: the scene has no [plate] for the plate force")
     xs = np.asarray(x, dtype=np.float64).reshape(-1)
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    _refuse_inside_solids(fl, xs, pts)
     n_t, n_p = len(out.entries), len(pts)
     result = {"time": out.times, "x": xs, "eta": np.empty((n_t, xs.size))}
     if n_p:

@@ -439,6 +439,7 @@ def _cross_check(s: Scene) -> None:
     if s.bed is not None:
         _check_bed(s)
     if s.gauges:
+        travel = _piston_stroke(s)
         for x in s.gauges.x:
             if not 0 < x < d.length:
                 raise _invalid(
@@ -447,6 +448,10 @@ def _cross_check(s: Scene) -> None:
                     f"{x:g} is outside the domain; each x must be > 0 and "
                     f"< domain.length ({d.length:g})",
                 )
+            if x <= travel:
+                raise _invalid("gauges.x", list(s.gauges.x),
+                               f"{x:g} is inside the piston once it has moved: each x must "
+                               f"be beyond its stroke ({travel:.4g} m)")
 
 
 def _check_spacing(s: Scene, dp: float) -> None:

@@ -16,6 +16,7 @@ CASE = Path(__file__).parents[1] / "cases" / "solitary_flume_short.toml"
         ("resolution.dp=abc", "resolution.dp"),
         ("resolution.dp=-0.01", "resolution.dp"),
         ("gauges.x=[6.0, 40.0]", "gauges.x"),
+        ("gauges.x=[0.1, 6.0]", "gauges.x"),  # inside the piston's 0.16 m stroke
         ("physics.viscosity=turbulent", "physics.viscosity"),
     ],
 )
@@ -96,3 +97,19 @@ def test_each_study_has_its_own_flags(capsys):
     with pytest.raises(SystemExit):
         main(["study", "accuracy", "--positions", "B"])  # a flag of the other study
     assert "unrecognized arguments: --positions" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, named", [
+    (["--x", "0.1"], "--x 0.1: inside a solid"),  # the piston reaches 0.16 m
+    (["--x", "18.01"], "--x 18.01: inside a solid"),
+    (["--x", "6", "--point", "5", "-0.005"], "behind the bed's surface"),
+    (["--x", "6", "--point", "18.004", "0.1"], "behind the end wall's surface"),
+])
+def test_gauges_inside_a_solid_are_refused(tmp_path, capsys, args, named):
+    out = tmp_path / "run"
+    assert main(["run", FLUME, "--max-steps", "3", "-q", "-o", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["gauges", str(out), *args, "-o", str(tmp_path / "g.csv")]) == 2
+    err = capsys.readouterr().err
+    assert named in err, err
+    assert not (tmp_path / "g.csv").exists()

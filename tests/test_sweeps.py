@@ -158,3 +158,12 @@ def test_sweep_combinations_and_bad_values(tmp_path):
     with pytest.raises(SceneError, match="wavemaker.height"):  # refused before any run
         sweep_specs(case, parse_axes(["wavemaker.height=0.02,-1"]), tmp_path / "s")
     assert not (tmp_path / "s").exists()
+
+
+def test_the_readme_s_slurm_cluster_runs_one_thread_per_worker():
+    """As far as this machine goes without SLURM: the README's dask-jobqueue cluster writes a
+    job script whose eight workers each have one thread (one run, cores / 8 Numba threads)."""
+    jobqueue = pytest.importorskip("dask_jobqueue")
+    with jobqueue.SLURMCluster(cores=8, processes=8, memory="16GB") as cluster:
+        script = cluster.job_script()
+    assert "#SBATCH" in script and "--nthreads 1" in script and "--nworkers 8" in script

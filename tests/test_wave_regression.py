@@ -177,8 +177,12 @@ def test_plate_force_equals_an_independent_integral_of_the_face_pressures(run):
 # of steps (9,052) by up to 4. The tolerances are five times those. On one machine the run
 # repeats bit for bit (each particle sums its own neighbours in a fixed order), so the record
 # only needs them elsewhere.
+# Since the moving piston repels the fluid with Monaghan's force (issue 22) the piston's work,
+# read from the pressure half a spacing in front of its face, is more sensitive: remeasured
+# the same way, 0.044 J/m (0.12 %; the other quantities at most as before: crests 5.7e-6 m,
+# times 1.4 ms, force 3.6 N/m, steps 3). A fresh compile and a cached one differ by 2.8e-4.
 RECORD_TOLERANCE = {"crest_height": 4.5e-5, "crest_time": 6e-3, "force_z": 27.0,
-                    "piston_work": 2.4e-5, "steps": 20}
+                    "piston_work": 0.22, "steps": 20}
 
 
 def test_the_wave_matches_its_stored_record(wave):
