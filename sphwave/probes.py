@@ -78,22 +78,28 @@ class Cloud(NamedTuple):
 
 @njit(cache=True)
 def _kernel_sum(px, pz, pos, vol, kind, start, grid: CellGrid, kern: Kernel, plate):
-    """sum V W at (px, pz) over the fluid."""
+    """The fluid's share of the support at (px, pz) that the solids leave free:
+    sum_fluid V W / (1 - sum_solid V W), over the particles the point sees. Where no solid is
+    within 2h this is the plain kernel sum; by a wall it counts the kernel the wall cuts off,
+    so that the surface (the share 1/2) reads the water's level up to the wall."""
     supp2 = 4.0 * kern.h * kern.h
     cell = cell_index(grid, px, pz)
-    s = 0.0
+    fluid = 0.0
+    solid = 0.0
     for dcol in range(-1, 2):
         lo, hi = column_range(start, cell, dcol, grid.nx, grid.nz)
         for b in range(lo, hi):
-            if kind[b] != FLUID:
-                continue
             dx = px - pos[b, 0]
             dz = pz - pos[b, 1]
             r2 = dx * dx + dz * dz
-            if r2 >= supp2 or not visible(plate, px, pz, pos[b, 0], pos[b, 1], FLUID):
+            if r2 >= supp2 or not visible(plate, px, pz, pos[b, 0], pos[b, 1], kind[b]):
                 continue
-            s += vol[b] * kernel_w(kern, np.sqrt(r2))
-    return s
+            vw = vol[b] * kernel_w(kern, np.sqrt(r2))
+            if kind[b] == FLUID:
+                fluid += vw
+            else:
+                solid += vw
+    return fluid / max(1.0 - solid, 0.05)  # (inside a solid the share is not defined)
 
 
 @njit(cache=True)

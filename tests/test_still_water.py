@@ -76,3 +76,25 @@ def test_spurious_currents_stay_small(tank):
     _, _, speeds = tank
     assert speeds[0, 0] == 0.0  # the log starts at t = 0: settling is not counted in it
     assert speeds[:, 1].max() < 0.01 * math.sqrt(9.81 * 0.2)
+
+
+def test_surface_gauges_read_the_level_up_to_the_walls(tmp_path):
+    """Still water, 1 m tank at 10 ppd: the kernel-sum surface at dp/4 and dp from the
+    piston's face and the end wall, and mid-tank, within dp/10 of the still level, on the
+    bare lattice and after 1 s of damped settling (probes._kernel_sum counts the kernel a
+    wall cuts off; without it, dp/4 from a wall read 1.03 dp low on the lattice and 1.06 dp
+    settled, dp from it 0.27 and 0.29 dp; now at most 0.07 dp)."""
+    from sphwave.build import build_solver
+    from sphwave.probes import free_surface
+
+    dp, depth, length = 0.02, 0.2, 1.0
+    scene = scene_from_dict({"name": "still", "domain": {"length": length},
+                             "resolution": {"dp": dp}, "time": {"end": 0.01, "settle": 1.0},
+                             "output": {"vtu": False}})
+    xs = [dp / 4, dp, 0.5 * length, length - dp, length - dp / 4]
+    bare = build_solver(scene)
+    settled = make_simulation(scene, tmp_path, progress=False).solver
+    for solver in (bare, settled):
+        cloud = Cloud.of_solver(solver)
+        eta = [free_surface(cloud, solver.kernel, None, x) - depth for x in xs]
+        assert np.abs(eta).max() < dp / 10, eta
