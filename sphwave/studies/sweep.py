@@ -71,18 +71,27 @@ def folder_name(values: dict[str, str]) -> str:
 
 
 def sweep_metrics(outdir: Path, scene: Scene) -> dict:
-    """What `sphwave validate` reports for a run with gauges and a wave (crests at each
-    gauge, the celerity), and with a plate its peak wave force and pressure."""
+    """What `sphwave validate` reports for a run with gauges and a wave (crest, its time and
+    the trailing wave's height at each gauge, the celerity against sqrt(g (h + H)) and
+    against the same for the height measured), and with a plate its peak wave force and
+    pressure."""
     from sphwave.analysis.validate import gauge_metrics
 
     row: dict = {}
     if scene.gauges is not None and scene.wavemaker is not None:
         m = gauge_metrics(outdir)
+        big = scene.wavemaker.height
         for g in m["gauges"]:
             row[f"crest_over_H_x{g['x']:g}"] = g["crest_height_over_H"]
             row[f"crest_time_x{g['x']:g}"] = g["crest_time"]
+            row[f"trailing_over_H_x{g['x']:g}"] = g["trailing_height"] / big
         row["celerity"] = m.get("celerity_first_to_last")
         row["celerity_error"] = m.get("celerity_first_to_last_error")
+        # against sqrt(g (h + H')) for the height H' the gauges measured (their mean crest)
+        measured = sum(g["crest_height"] for g in m["gauges"]) / len(m["gauges"])
+        g0, h = scene.fluid.gravity, scene.domain.depth
+        row["celerity_error_vs_measured_height"] = (
+            m.get("celerity_first_to_last", math.nan) / math.sqrt(g0 * (h + measured)) - 1.0)
     if scene.plate is not None and scene.wavemaker is not None:
         from sphwave.analysis.plate import position_metrics
 
