@@ -127,10 +127,18 @@ class Flume:
     def escaped(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         """Mask of points more than ESCAPE_DEPTH spacings behind a solid's surface (the bed,
         the piston's face, the end wall, a plate's faces), or not finite."""
+        return self.penetration_and_escaped(pos, piston_x)[1]
+
+    def penetration_and_escaped(self, pos: np.ndarray, piston_x: float = 0.0
+                                ) -> tuple[np.ndarray, np.ndarray]:
+        """`penetration` (nan for a point that is not finite) and the `escaped` mask, from
+        one pass over the solids."""
         finite = np.isfinite(pos).all(axis=1)
+        depth = np.full(len(pos), np.nan)
+        depth[finite] = self.penetration(pos[finite], piston_x)
         deep = np.zeros(len(pos), dtype=bool)
-        deep[finite] = self.penetration(pos[finite], piston_x) > self.ESCAPE_DEPTH * self.dp
-        return deep | ~finite
+        deep[finite] = depth[finite] > self.ESCAPE_DEPTH * self.dp
+        return depth, deep | ~finite
 
     def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:
         """Which particles an image shows (fluid and solids, without the thin plate's ghost

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.particles import FLUID
 from sphwave.probes import energies
@@ -30,6 +32,7 @@ class Diagnostics:
         f = p.kind == FLUID
         m, v, rho = p.mass[f], p.vel[f], p.rho[f]
         speed2 = (v * v).sum(axis=1)
+        depth, escaped = s.flume.penetration_and_escaped(p.pos[f], s.piston_x())
         kinetic, potential = energies(p.pos, p.vel, p.mass, p.kind, s.gravity)
         row = {
             "time": s.t, "dt": s.dt, "mass": math.fsum(m),  # exact, whatever the order
@@ -38,9 +41,9 @@ class Diagnostics:
             "elastic_energy": (m * s.eos.elastic_energy(rho)).sum(),
             "wall_elastic_energy": (p.mass[~f] * s.eos.elastic_energy(p.rho[~f])).sum(),
             "max_speed": math.sqrt(speed2.max()), "rho_min": rho.min(), "rho_max": rho.max(),
-            "escaped": float(s.flume.escaped(p.pos[f], s.piston_x()).sum()),
+            "escaped": float(escaped.sum()),
             # the deepest fluid centre behind any solid surface: a slow leak shows here long
             # before the watchdog's test (Flume.escaped, a quarter spacing deep) trips
-            "max_penetration": float(s.flume.penetration(p.pos[f], s.piston_x()).max()),
+            "max_penetration": float(np.nanmax(depth)) if depth.size else 0.0,
         }
         self.series.append("diagnostics", row, self.UNITS)

@@ -22,6 +22,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
 
+import h5py
+import numba
 import tomli_w
 
 from sphwave.scene import Scene, SceneError, scene_to_dict
@@ -75,8 +77,6 @@ def run_one(spec: RunSpec, threads: int | None = None) -> dict:
     if row is not None:
         return row
     if threads is not None:
-        import numba
-
         numba.set_num_threads(threads)
     spec.outdir.mkdir(parents=True, exist_ok=True)
     with open(spec.outdir / LOG, "a", buffering=1) as log, \
@@ -94,8 +94,6 @@ def _run_logged(spec: RunSpec, log) -> dict:
     from sphwave.simulation import stopping_on_signals
 
     resume = _checkpoint_is_for(spec)
-    import numba
-
     log.write(f"{_now()} start: pid {os.getpid()} on {socket.gethostname()}, "
               f"{numba.get_num_threads()} Numba threads"
               f"{', resuming from ' + CHECKPOINT if resume else ''}\n")
@@ -133,8 +131,6 @@ def _checkpoint_is_for(spec: RunSpec) -> bool:
     path = spec.outdir / CHECKPOINT
     if not path.exists():
         return False
-    import h5py
-
     try:
         with h5py.File(path, "r") as f:
             return str(f.attrs["scene"]) == scene_text(spec.scene)
