@@ -99,12 +99,21 @@ def _gauges(args: argparse.Namespace) -> int:
     path = Path(args.output) if args.output else Path(args.outdir) / "gauges_post.csv"
     if path.suffix.lower() not in (".csv", ".h5", ".hdf5"):
         raise SceneError(f"-o {path}: the gauge file must end in .csv or .h5")
-    points = list(zip(args.point[::2], args.point[1::2], strict=True)) if args.point else []
-    result = extract_gauges(args.outdir, args.x, points, plate=args.plate)
+    if args.sensor and len(args.sensor) % 2:
+        raise SceneError(f"--sensor: expected X Z pairs, got {len(args.sensor)} numbers")
+    if args.sensor_size < 0:
+        raise SceneError(f"--sensor-size = {args.sensor_size:g}: must be >= 0")
+    if not (args.x or args.point or args.sensor or args.plate):
+        raise SceneError("gauges: nothing to extract; give --x, --point, --sensor or --plate")
+    points = list(zip(args.point[::2], args.point[1::2], strict=True))
+    sensors = list(zip(args.sensor[::2], args.sensor[1::2], strict=True))
+    result = extract_gauges(args.outdir, args.x, points, plate=args.plate, sensors=sensors,
+                            sensor_size=args.sensor_size)
     write_gauges(result, path)
     t = result["time"]
+    eta = f", max |eta| = {abs(result['eta']).max():.4g} m" if args.x else ""
     print(f"sphwave: {len(t)} snapshots (t = {t[0]:g} to {t[-1]:g} s), {len(args.x)} gauges, "
-          f"{len(points)} points, max |eta| = {abs(result['eta']).max():.4g} m -> {path}")
+          f"{len(points)} points, {len(sensors)} sensors{eta} -> {path}")
     return 0
 
 
@@ -221,12 +230,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     gauges = sub.add_parser("gauges", help="free-surface gauges and point probes from the VTUs")
     gauges.add_argument("outdir", help="output directory of a run")
-    gauges.add_argument("--x", type=float, nargs="+", required=True, help="gauge positions (m)")
+    gauges.add_argument("--x", type=float, nargs="+", default=[], help="gauge positions (m)")
     gauges.add_argument("--point", type=float, nargs="+", metavar="X Z", default=[],
                         help="probe points as x z pairs (m): pressure and velocity")
     gauges.add_argument("--plate", action="store_true",
                         help="also the plate's vertical force and the pressures above and "
                              "below its middle (as the run's /plate)")
+    gauges.add_argument("--sensor", type=float, nargs="+", metavar="X Z", default=[],
+                        help="pressure sensors on solid faces (x z pairs, m; as [probes])")
+    gauges.add_argument("--sensor-size", type=float, default=0.0, metavar="M",
+                        help="the sensors' length along the face, averaged over (m; 0: a point)")
     gauges.add_argument("-o", "--output", help="CSV or .h5 file (default OUTDIR/gauges_post.csv)")
     gauges.set_defaults(func=_gauges)
 

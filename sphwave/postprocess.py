@@ -1,7 +1,8 @@
 """Post-processing of a run's output directory: gauges and probes from the VTU snapshots.
 
     out = load_output("outputs/solitary_plate")
-    g = extract_gauges(out.directory, x=[6, 10, 14], points=[(10.0, 0.05)])
+    g = extract_gauges(out.directory, x=[6, 10, 14], points=[(10.0, 0.05)],
+                       sensors=[(30.0, 0.1)], sensor_size=0.005)
     write_gauges(g, "gauges_post.csv")
 
 The probes are the run's own (probes.py, with the run's kernel, solids and cell grid), so
@@ -26,12 +27,14 @@ from sphwave.geometry import Flume
 from sphwave.io.vtu import Snapshot, read_pvd, read_vtu
 from sphwave.kernels import Kernel, make_kernel
 from sphwave.neighbors import CellGrid
-from sphwave.probes import Cloud, field, free_surface, plate_pressures
+from sphwave.probes import Cloud, field, free_surface, plate_pressures, sensor_pressures
 from sphwave.scene import Scene, SceneError, load_scene
 from sphwave.scheme import Solids
+from sphwave.sensors import place_sensors
 from sphwave.solver import flume_grid
 
 UNITS = {"time": "s", "x": "m", "eta": "m", "points": "m", "pressure": "Pa",
+         "sensors": "m", "sensor_pressure": "Pa",
          "velocity_x": "m/s", "velocity_z": "m/s", "force_z": "N/m", "pressure_above": "Pa",
          "pressure_below": "Pa"}
 _POINT_COLUMNS = {"pressure": "p", "velocity_x": "u", "velocity_z": "w"}
@@ -123,12 +126,16 @@ def _refuse_inside_solids(fl, xs: np.ndarray, pts: np.ndarray) -> None:
 
 def extract_gauges(outdir: str | Path, x: Sequence[float],
                    points: Sequence[tuple[float, float]] = (),
-                   plate: bool = False) -> dict[str, np.ndarray]:
+                   plate: bool = False, sensors: Sequence[tuple[float, float]] = (),
+                   sensor_size: float = 0.0) -> dict[str, np.ndarray]:
     """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth;
     with points ((x, z) pairs) also points (n_p, 2) and the interpolated pressure,
     velocity_x and velocity_z (n_t, n_p); with `plate`, the plate's force_z and the
     pressures above and below it at its middle (n_t,), as the run's /plate records them.
-    Units in UNITS."""
+    With `sensors` ((x, z) on solid faces) the pressure sensors' centres on their faces,
+    sensors (n_s, 2), and their readings, sensor_pressure (n_t, n_s), each averaged over
+    `sensor_size` along its face as the run's /probes records them (sensors.py). Units in
+    UNITS."""
     out = load_output(outdir)
     fl, kern = out.flume, out.kernel
     if plate and fl.plate is None:
@@ -136,11 +143,15 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     xs = np.asarray(x, dtype=np.float64).reshape(-1)
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     _refuse_inside_solids(fl, xs, pts)
+    placed = place_sensors(fl, sensors, sensor_size, key="--sensor") if len(sensors) else []
     n_t, n_p = len(out.entries), len(pts)
     result = {"time": out.times, "x": xs, "eta": np.empty((n_t, xs.size))}
     if n_p:
         result["points"] = pts
         result |= {key: np.empty((n_t, n_p)) for key in _POINT_COLUMNS}
+    if placed:
+        result["sensors"] = np.array([s.centre for s in placed])
+        result["sensor_pressure"] = np.empty((n_t, len(placed)))
     if plate:
         result |= {key: np.empty(n_t) for key in _PLATE_COLUMNS}
         middle = out.scene.plate.start + 0.5 * out.scene.plate.length
@@ -154,6 +165,9 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
                                 ("velocity_z", snap.vel[:, 1])):
                 result[key][i] = field(cloud, kern, out.solids.plate, values, pts[:, 0],
                                        pts[:, 1])
+        if placed:
+            result["sensor_pressure"][i] = sensor_pressures(
+                cloud, kern, out.solids.plate, snap.pressure, placed, fl.dp)
         if plate:
             values = plate_pressures(cloud, kern, fl.plate, snap.pressure, middle)
             for key, value in zip(_PLATE_COLUMNS, values, strict=True):
@@ -169,6 +183,9 @@ def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]
         if key in result:
             names += [f"{short}_x{px:g}_z{pz:g}" for px, pz in result["points"]]
             cols.append(result[key])
+    if "sensors" in result:
+        names += [f"sensor_x{px:g}_z{pz:g}" for px, pz in result["sensors"]]
+        cols.append(result["sensor_pressure"])
     for key in _PLATE_COLUMNS:
         if key in result:
             names.append(f"plate_{key}")

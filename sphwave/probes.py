@@ -8,6 +8,8 @@ that the run's callbacks and the post-processing of VTU files share (DESIGN.md, 
   biased next to a wall, where the kernel is cut: in hydrostatic water it reads rho g times
   the offset of the kernel's centroid too low (7.7 % at a plate face at h = 1.3 dp); the
   first-order correction reproduces any linear field, so the hydrostatic one exactly.
+- Pressure sensors: the pressure interpolated on a solid's face, averaged over the sensor's
+  size (sensors.py).
 - Face forces: the pressure interpolated along a solid's face and summed by the midpoint
   rule (the plate's vertical force, the piston's horizontal force).
 - Energies: the fluid's kinetic and potential energy.
@@ -197,6 +199,19 @@ def plate_pressures(cloud: Cloud, kern: Kernel, plate, press: np.ndarray,
         field(cloud, kern, plate.visibility, press, xs, bottom))
     force = float(((below - above)[:-1]).sum() * plate.dp)
     return force, float(above[-1]), float(below[-1])
+
+
+def sensor_pressures(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, press: np.ndarray,
+                     sensors, dp: float) -> np.ndarray:
+    """Each pressure sensor's reading (sensors.py): the mean over its face of the pressure
+    interpolated there (`field`), by the trapezoidal rule; 0 where it is dry (no fluid within
+    2h: a transducer in air reads the ambient pressure)."""
+    parts = [s.points(dp) for s in sensors]
+    pts = np.vstack([p for p, _ in parts])
+    values = np.nan_to_num(field(cloud, kern, plate, press, pts[:, 0], pts[:, 1]))
+    ends = np.cumsum([0, *(len(w) for _, w in parts)])
+    return np.array([values[a:b] @ w for (a, b), (_, w) in
+                     zip(zip(ends, ends[1:], strict=False), parts, strict=True)])
 
 
 def piston_force(cloud: Cloud, kern: Kernel, press: np.ndarray, piston_x: float, dp: float,

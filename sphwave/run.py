@@ -19,6 +19,7 @@ from sphwave.callbacks import (
     PlateProbes,
     Progress,
     RunupProbe,
+    SensorSampler,
     Watchdog,
 )
 from sphwave.checkpoint import NAME as CHECKPOINT
@@ -27,6 +28,7 @@ from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.provenance import provenance
 from sphwave.scene import Scene, scene_to_dict, write_resolved
 from sphwave.schedules import IterationInterval, Never, TimeInterval, WallTimeInterval
+from sphwave.sensors import place_sensors
 from sphwave.settling import settle
 from sphwave.simulation import Simulation
 from sphwave.writers import TimeSeriesWriter, VTUSeries
@@ -40,9 +42,12 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     origin = provenance()
+    solver = build_solver(scene)
+    sensors = None  # placed before anything is written: a sensor off every face is refused
+    if scene.probes is not None:
+        sensors = place_sensors(solver.flume, scene.probes.points, scene.probes.size)
     if not resume:
         write_resolved(scene, outdir / "scene.resolved.toml", origin)
-    solver = build_solver(scene)
     if scene.time.settle > 0.0 and not resume:
         watch = {"watchdog": Watchdog(IterationInterval(10), scene.time.dt_min, outdir)}
         if progress:
@@ -62,6 +67,10 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     if scene.plate is not None:  # pressures at the plate's middle (gauge II in the seed)
         middle = scene.plate.start + 0.5 * scene.plate.length
         sim.callbacks["plate"] = PlateProbes(solver, series, replace(sample), middle)
+    if sensors is not None:
+        every = scene.probes.interval
+        sim.callbacks["probes"] = SensorSampler(
+            sensors, series, TimeInterval(every) if every > 0 else IterationInterval(1))
     if scene.bed is not None:
         sim.callbacks["runup"] = RunupProbe(series, replace(sample))
     if solver.piston.motion is not None:

@@ -124,10 +124,11 @@ def _floats(default: tuple[float, ...]) -> Any:
     return _spec(default, parse)
 
 
-def _vertices(default: tuple[tuple[float, float], ...]) -> Any:
+def _vertices(default: tuple[tuple[float, float], ...], least: int = 2) -> Any:
     def parse(path: str, value: Any) -> tuple[tuple[float, float], ...]:
-        if not isinstance(value, list | tuple) or len(value) < 2:
-            raise _type_error(path, "a list of at least two [x, z] pairs", value)
+        if not isinstance(value, list | tuple) or len(value) < least:
+            wanted = "one [x, z] pair" if least == 1 else f"{least} [x, z] pairs"
+            raise _type_error(path, f"a list of at least {wanted}", value)
         item = _number(float)
         out = []
         for i, pair in enumerate(value):
@@ -299,6 +300,18 @@ class Gauges:
 
 
 @dataclass(frozen=True)
+class Probes:
+    """Pressure sensors on the solids' faces (sensors.py): centres ``points`` = [[x, z], ...]
+    [m], each on (within dp of) a wall's or the plate's face, averaging over ``size`` [m]
+    along the face (0: a point), sampled every ``interval`` [s] (0: every time step) into
+    timeseries.h5 /probes."""
+
+    points: tuple[tuple[float, float], ...] = _vertices((), least=1)
+    size: float = _float(0.0, ">= 0")
+    interval: float = _float(0.0, ">= 0")
+
+
+@dataclass(frozen=True)
 class Output:
     """Snapshot interval [s], whether to write VTU files, and the wall time [s] between
     checkpoints (0: only when the run is stopped by a signal)."""
@@ -324,6 +337,7 @@ class Scene:
     wavemaker: Wavemaker | None = field(default=None, metadata={"section": Wavemaker})
     plate: Plate | None = field(default=None, metadata={"section": Plate})
     gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
+    probes: Probes | None = field(default=None, metadata={"section": Probes})
     column: Column | None = field(default=None, metadata={"section": Column})
     bed: Bed | None = field(default=None, metadata={"section": Bed})
 
@@ -438,6 +452,8 @@ def _cross_check(s: Scene) -> None:
         )
     if s.bed is not None:
         _check_bed(s)
+    if s.probes is not None:
+        _check_probes(s)
     if s.gauges:
         travel = _piston_stroke(s)
         for x in s.gauges.x:
@@ -452,6 +468,17 @@ def _cross_check(s: Scene) -> None:
                 raise _invalid("gauges.x", list(s.gauges.x),
                                f"{x:g} is inside the piston once it has moved: each x must "
                                f"be beyond its stroke ({travel:.4g} m)")
+
+
+def _check_probes(s: Scene) -> None:
+    """Sensors inside the flume's box (on a face: checked against the solids when the flume
+    is built, sensors.place_sensors)."""
+    d = s.domain
+    for i, (x, z) in enumerate(s.probes.points):
+        if not (0.0 <= x <= d.length and 0.0 <= z <= d.height):
+            raise _invalid(f"probes.points[{i}]", [x, z],
+                           f"outside the flume: each point needs 0 <= x <= domain.length "
+                           f"({d.length:g}) and 0 <= z <= domain.height ({d.height:g})")
 
 
 def _check_spacing(s: Scene, dp: float) -> None:
