@@ -1,4 +1,4 @@
-"""Command line: `sphwave run | bench | gauges | render | validate | study`."""
+"""Command line: `sphwave run | bench | gauges | render | scenes | validate | study | sweep`."""
 
 from __future__ import annotations
 
@@ -141,6 +141,18 @@ def _render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scenes(args: argparse.Namespace) -> int:
+    from sphwave.scenedoc import scenes_markdown
+
+    text = scenes_markdown()
+    if args.output:
+        Path(args.output).write_text(text, encoding="utf-8")
+        print(f"wrote {args.output}")
+    else:
+        print(text, end="")
+    return 0
+
+
 def _validate(args: argparse.Namespace) -> int:
     from sphwave.analysis.validate import summary, write_validation
 
@@ -260,6 +272,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
+    scenes = sub.add_parser("scenes", help="every scene key: type, default, unit, meaning")
+    scenes.add_argument("--markdown", action="store_true",
+                        help="as Markdown (docs/scenes.md; the only format so far)")
+    scenes.add_argument("-o", "--output", help="write to this file instead of printing")
+    scenes.set_defaults(func=_scenes)
+
     validate = sub.add_parser("validate", help="compare a run's gauges with solitary theory")
     validate.add_argument("outdir", help="a run's output directory")
     validate.set_defaults(func=_validate)

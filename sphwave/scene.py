@@ -43,8 +43,10 @@ def _type_error(path: str, expected: str, value: Any) -> SceneError:
     )
 
 
-def _spec(default: Any, parse: Parser) -> Any:
-    return field(default=default, metadata={"parse": parse})
+def _spec(default: Any, parse: Parser, allowed: str, doc: str, unit: str = "") -> Any:
+    """A field whose metadata parses a raw value and documents the key (docs/scenes.md)."""
+    return field(default=default,
+                 metadata={"parse": parse, "allowed": allowed, "doc": doc, "unit": unit})
 
 
 _OPS = {">": operator.gt, ">=": operator.ge, "<": operator.lt, "<=": operator.le}
@@ -69,21 +71,22 @@ def _number(kind: type, bounds: Sequence[str] = ()) -> Parser:
     return parse
 
 
-def _float(default: float, *bounds: str) -> Any:
-    return _spec(default, _number(float, bounds))
+def _float(default: float, *bounds: str, doc: str, unit: str = "") -> Any:
+    return _spec(default, _number(float, bounds), " and ".join(bounds) or "any number",
+                 doc, unit)
 
 
-def _int(default: int, *bounds: str) -> Any:
-    return _spec(default, _number(int, bounds))
+def _int(default: int, *bounds: str, doc: str) -> Any:
+    return _spec(default, _number(int, bounds), "an integer " + " and ".join(bounds), doc)
 
 
-def _bool(default: bool) -> Any:
+def _bool(default: bool, doc: str) -> Any:
     def parse(path: str, value: Any) -> bool:
         if not isinstance(value, bool):
             raise _type_error(path, "a boolean (true/false)", value)
         return value
 
-    return _spec(default, parse)
+    return _spec(default, parse, "true, false", doc)
 
 
 def _string(path: str, value: Any) -> str:
@@ -92,7 +95,7 @@ def _string(path: str, value: Any) -> str:
     return value
 
 
-def _choice(default: str, *options: str) -> Any:
+def _choice(default: str, *options: str, doc: str) -> Any:
     def parse(path: str, value: Any) -> str:
         if _string(path, value) not in options:
             raise _invalid(
@@ -100,10 +103,10 @@ def _choice(default: str, *options: str) -> Any:
             )
         return value
 
-    return _spec(default, parse)
+    return _spec(default, parse, ", ".join(f'"{o}"' for o in options), doc)
 
 
-def _name(default: str) -> Any:
+def _name(default: str, doc: str) -> Any:
     def parse(path: str, value: Any) -> str:
         if not re.fullmatch(r"[A-Za-z0-9_-]+", _string(path, value)):
             raise _invalid(
@@ -111,23 +114,24 @@ def _name(default: str) -> Any:
             )
         return value
 
-    return _spec(default, parse)
+    return _spec(default, parse, "letters, digits, _ and -", doc)
 
 
-def _floats(default: tuple[float, ...]) -> Any:
+def _floats(default: tuple[float, ...], doc: str, unit: str) -> Any:
     def parse(path: str, value: Any) -> tuple[float, ...]:
         if not isinstance(value, list | tuple) or not value:
             raise _type_error(path, "a non-empty list of numbers", value)
         item = _number(float)
         return tuple(item(f"{path}[{i}]", v) for i, v in enumerate(value))
 
-    return _spec(default, parse)
+    return _spec(default, parse, "a non-empty list of numbers", doc, unit)
 
 
-def _vertices(default: tuple[tuple[float, float], ...], least: int = 2) -> Any:
+def _vertices(default: tuple[tuple[float, float], ...], doc: str, least: int = 2) -> Any:
+    wanted = "one [x, z] pair" if least == 1 else f"{least} [x, z] pairs"
+
     def parse(path: str, value: Any) -> tuple[tuple[float, float], ...]:
         if not isinstance(value, list | tuple) or len(value) < least:
-            wanted = "one [x, z] pair" if least == 1 else f"{least} [x, z] pairs"
             raise _type_error(path, f"a list of at least {wanted}", value)
         item = _number(float)
         out = []
@@ -137,13 +141,13 @@ def _vertices(default: tuple[tuple[float, float], ...], least: int = 2) -> Any:
             out.append((item(f"{path}[{i}][0]", pair[0]), item(f"{path}[{i}][1]", pair[1])))
         return tuple(out)
 
-    return _spec(default, parse)
+    return _spec(default, parse, f"a list of at least {wanted}", doc, "m")
 
 
 _PLATE_TOP = {"B": 0.5, "C": 0.75, "D": 1.0}  # top-face height as a fraction of depth
 
 
-def _position(default: str) -> Any:
+def _position(default: str, doc: str) -> Any:
     def parse(path: str, value: Any) -> str | float:
         if isinstance(value, str) and value in ("A", *_PLATE_TOP):
             return value
@@ -153,113 +157,129 @@ def _position(default: str) -> Any:
             path, value, "must be 'A', 'B', 'C', 'D' or a number (top-face height in m)"
         )
 
-    return _spec(default, parse)
+    return _spec(default, parse, '"A", "B", "C", "D" or a number (m)', doc)
 
 
-# --- schema
+# --- schema: each key's default, allowed values and meaning (docs/scenes.md is made from it)
 
 
 @dataclass(frozen=True)
 class Domain:
-    """Flume size [m]; ``depth`` is the still-water depth."""
+    """The flume: a piston at x = 0, an end wall at x = length, water to the still depth."""
 
-    length: float = _float(30.0, "> 0")
-    height: float = _float(0.35, "> 0")
-    depth: float = _float(0.2, "> 0")
+    length: float = _float(30.0, "> 0", unit="m", doc="from the piston's rest position to "
+                           "the end wall; a multiple of resolution.dp")
+    height: float = _float(0.35, "> 0", unit="m", doc="height of the walls")
+    depth: float = _float(0.2, "> 0", unit="m", doc="still-water depth h (a dam break's "
+                          "column height); a multiple of resolution.dp, < height")
 
 
 @dataclass(frozen=True)
 class Resolution:
-    """Particle spacing ``dp`` [m] and smoothing length factor ``coefh`` (h = coefh dp).
+    """Particle spacing and smoothing length. coefh defaults to 2.0, not the 1.3 common in
+    DualSPHysics: with 1.3 (about 21 neighbours) the solitary wave loses 20-25 % of its
+    height within 20 depths and still water carries currents of ~5 % sqrt(g h); see
+    "Smoothing length" in docs/method.md."""
 
-    coefh defaults to 2.0, not the 1.3 common in DualSPHysics: with 1.3 (about 21
-    neighbours) the solitary wave loses 20-25 % of its height within 20 depths and still
-    water carries currents of ~5 % sqrt(g h); see "Smoothing length" in docs/method.md."""
-
-    dp: float = _float(0.02, "> 0")
-    coefh: float = _float(2.0, ">= 0.5", "<= 3")
+    dp: float = _float(0.02, "> 0", unit="m", doc="particle spacing; must divide "
+                       "domain.depth and domain.length (and column.width)")
+    coefh: float = _float(2.0, ">= 0.5", "<= 3", doc="smoothing length h = coefh dp; "
+                          "the kernel reaches 2h")
 
 
 @dataclass(frozen=True)
 class Fluid:
-    """Fluid properties and equation-of-state parameters."""
+    """Fluid properties and the Tait equation of state's parameters."""
 
-    rho0: float = _float(1000.0, "> 0")
-    coefsound: float = _float(10.0, "> 0")
-    nu: float = _float(1e-6, ">= 0")
-    gravity: float = _float(9.81, "> 0")  # > 0: the sound speed is coefsound sqrt(g depth)
-    gamma: float = _float(7.0, ">= 1")
+    rho0: float = _float(1000.0, "> 0", unit="kg/m^3", doc="reference density")
+    coefsound: float = _float(10.0, "> 0", doc="sound speed c0 = coefsound sqrt(g depth)")
+    nu: float = _float(1e-6, ">= 0", unit="m^2/s", doc="kinematic viscosity (laminar "
+                       "viscosity)")
+    gravity: float = _float(9.81, "> 0", unit="m/s^2", doc="acceleration of gravity, "
+                            "downwards")
+    gamma: float = _float(7.0, ">= 1", doc="Tait exponent: p = B ((rho/rho0)^gamma - 1)")
 
 
 @dataclass(frozen=True)
 class Physics:
-    """Numerical model choices."""
+    """The numerical model: each effect is computed only when named (docs/method.md)."""
 
-    # Wendland C2 by default: the seed's cubic spline pairs (clumps) at h = 2 dp.
-    kernel: str = _choice("wendland", "cubic", "wendland")
-    viscosity: str = _choice(
-        "laminar", "laminar", "artificial", "laminar+artificial", "none"
-    )
-    alpha: float = _float(0.01, ">= 0")
-    density_filter: str = _choice("mls", "mls", "shepard", "none")
-    filter_every: int = _int(30, ">= 1")
-    xsph: float = _float(0.5, ">= 0", "<= 1")
-    density_diffusion: str = _choice("none", "none", "molteni", "fourtakas")
-    delta: float = _float(0.1, ">= 0", "<= 1")
-    # Monaghan's (1994) short-range force from a thin plate's particles (physics/repulsion.py);
-    # only computed when the scene has a thin plate
-    plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
-    # the same force from the bed and the end wall (and a piston that does not move): for
-    # impulsive and steep pistons, where the dynamic boundary lets fluid in (docs/validation.md,
-    # Hard cases)
-    wall_repulsion: str = _choice("none", "none", "lennard_jones")
-    # ... and from a moving piston's particles: without it the fluid crossed the stopped
-    # piston's face (0.08 dp in the main job at 10 ppd; docs/method.md, "Wall repulsion")
-    piston_repulsion: str = _choice("lennard_jones", "none", "lennard_jones")
-    # wall particles' density: "dbc" by continuity only (the seed; Crespo et al. 2007), "mdbc"
-    # also reset every filter_every steps from the fluid at a mirrored ghost node (English et
-    # al. 2021; physics/boundary.py). mdbc by default: the seed's drifts
-    # (docs/validation.md, The plate).
-    boundary: str = _choice("mdbc", "dbc", "mdbc")
+    kernel: str = _choice("wendland", "cubic", "wendland", doc="the smoothing kernel: "
+                          "Wendland C2 by default, the seed's cubic spline pairs (clumps) "
+                          "at h = 2 dp")
+    viscosity: str = _choice("laminar", "laminar", "artificial", "laminar+artificial", "none",
+                             doc="laminar (the seed, after Rogers & Dalrymple 2004), "
+                             "Monaghan's artificial viscosity, both, or none")
+    alpha: float = _float(0.01, ">= 0", doc="artificial viscosity coefficient")
+    density_filter: str = _choice("mls", "mls", "shepard", "none", doc="density "
+                                  "re-initialisation every filter_every steps")
+    filter_every: int = _int(30, ">= 1", doc="steps between density filters and wall "
+                             "resets")
+    xsph: float = _float(0.5, ">= 0", "<= 1", doc="XSPH factor epsilon (Monaghan 1989); 0: "
+                         "none")
+    density_diffusion: str = _choice("none", "none", "molteni", "fourtakas", doc="delta-SPH "
+                                     "density diffusion: Molteni & Colagrossi 2009, or with "
+                                     "Fourtakas et al.'s (2019) hydrostatic correction")
+    delta: float = _float(0.1, ">= 0", "<= 1", doc="density diffusion coefficient")
+    plate_repulsion: str = _choice("lennard_jones", "none", "lennard_jones", doc="Monaghan's "
+                                   "(1994) short-range force from a thin plate's particles "
+                                   "(only with a [plate])")
+    wall_repulsion: str = _choice("none", "none", "lennard_jones", doc="the same force from "
+                                  "the bed, the end wall and a standing piston (impulsive "
+                                  "and steep pistons: docs/validation.md, Hard cases)")
+    piston_repulsion: str = _choice("lennard_jones", "none", "lennard_jones", doc="the same "
+                                    "force from a moving piston (without it fluid crossed the "
+                                    "stopped piston's face; docs/method.md, Wall repulsion)")
+    boundary: str = _choice("mdbc", "dbc", "mdbc", doc="wall density: by continuity only "
+                            "(dbc, Crespo et al. 2007, the seed) or also reset from a "
+                            "mirrored ghost node (mdbc, English et al. 2021; needs a "
+                            "density_filter)")
 
 
 @dataclass(frozen=True)
 class Time:
-    """Run length, CFL number, the time-step watchdog floor [s], the density update and the
-    damped settling before t = 0 [s] (settling.py; 0: none)."""
+    """Run length, time step and the damped settling before t = 0 (settling.py)."""
 
-    end: float = _float(14.0, "> 0")
-    cfl: float = _float(0.2, "> 0", "<= 1")
-    dt_min: float = _float(1e-8, "> 0")
-    # "verlet": density stepped like a position; "midpoint": the seed's Eq. 12, which lets
-    # sound waves grow in still water (integrate.py; docs/validation.md, Still water)
-    density_update: str = _choice("verlet", "verlet", "midpoint")
-    settle: float = _float(0.0, ">= 0")
+    end: float = _float(14.0, "> 0", unit="s", doc="simulated time")
+    cfl: float = _float(0.2, "> 0", "<= 1", doc="CFL number of the time step")
+    dt_min: float = _float(1e-8, "> 0", unit="s", doc="the watchdog stops a run whose step "
+                           "falls below this")
+    density_update: str = _choice("verlet", "verlet", "midpoint", doc="verlet: density "
+                                  "stepped like a position; midpoint: the seed's Eq. 12, "
+                                  "which lets sound waves grow in still water")
+    settle: float = _float(0.0, ">= 0", unit="s", doc="damped settling of the lattice before "
+                           "t = 0 (0: none)")
 
 
 @dataclass(frozen=True)
 class Wavemaker:
-    """Piston wavemaker generating a solitary wave of ``height`` [m]."""
+    """The piston's motion: a Goring paddle for a solitary wave, or an impulsive start."""
 
-    kind: str = _choice("goring_piston", "goring_piston", "impulsive", "none")
-    height: float = _float(0.024, "> 0")
-    klambda: float = _float(3.8, "> 0")
-    # the solitary wave whose profile and celerity the Goring paddle follows (wavemaker.py)
-    theory: str = _choice("boussinesq", *THEORIES)
-    count: int = _int(1, ">= 1")  # waves, one after another ...
-    spacing: float = _float(0.0, ">= 0")  # ... this many seconds apart (0: one wave's duration)
-    speed: float = _float(0.2, "> 0")  # impulsive: piston speed [m/s] from t = 0 ...
-    duration: float = _float(1.0, "> 0")  # ... for this long [s]
+    kind: str = _choice("goring_piston", "goring_piston", "impulsive", "none",
+                        doc="goring_piston: a solitary wave of `height`; impulsive: constant "
+                        "`speed` for `duration`; none: the piston stands")
+    height: float = _float(0.024, "> 0", unit="m", doc="solitary wave height H, < "
+                           "domain.depth")
+    klambda: float = _float(3.8, "> 0", doc="the paddle's duration in units of the wave's "
+                            "width (Goring 1978)")
+    theory: str = _choice("boussinesq", *THEORIES, doc="the solitary wave whose profile and "
+                          "celerity the paddle follows (wavemaker.py)")
+    count: int = _int(1, ">= 1", doc="solitary waves, one after another")
+    spacing: float = _float(0.0, ">= 0", unit="s", doc="time between waves (0: one wave's "
+                            "paddle motion)")
+    speed: float = _float(0.2, "> 0", unit="m/s", doc="impulsive: the piston's speed")
+    duration: float = _float(1.0, "> 0", unit="s", doc="impulsive: how long it moves")
 
 
 @dataclass(frozen=True)
 class Plate:
-    """Submerged horizontal plate from x = ``start`` to ``start + length``."""
+    """A submerged horizontal plate (boundaries/plate.py)."""
 
-    position: str | float = _position("B")
-    start: float = _float(8.0, ">= 0")
-    length: float = _float(4.0, "> 0")
-    thickness: float = _float(0.02, "> 0")
+    position: str | float = _position("B", doc="A: on the bed; B, C, D: top face at 1/2, "
+                                      "3/4, 1 depth (the seed); or the top face's height")
+    start: float = _float(8.0, ">= 0", unit="m", doc="x of its upstream end")
+    length: float = _float(4.0, "> 0", unit="m", doc="length along the flume")
+    thickness: float = _float(0.02, "> 0", unit="m", doc="thickness")
 
     def z_top(self, depth: float) -> float:
         """Top-face height [m] above the bed."""
@@ -276,56 +296,62 @@ class Plate:
 
 @dataclass(frozen=True)
 class Bed:
-    """A sloping bed through the vertices ``profile`` = [[x, z], ...] [m], from the piston
-    (x = 0, z = 0) to the end wall (x = domain.length), x increasing, its first segment flat
-    (boundaries/beach.py). Without a [bed] the bed is flat, z = 0."""
+    """A sloping bed (boundaries/beach.py); without a [bed] the bed is flat, z = 0."""
 
-    profile: tuple[tuple[float, float], ...] = _vertices(((0.0, 0.0), (1.0, 0.0)))
+    profile: tuple[tuple[float, float], ...] = _vertices(
+        ((0.0, 0.0), (1.0, 0.0)), doc="vertices [[x, z], ...] from the piston's foot [0, 0] "
+        "to the end wall, x increasing, the first segment flat beyond the piston's stroke")
 
 
 @dataclass(frozen=True)
 class Column:
-    """A water column of ``width`` [m] against the left wall instead of a full flume (dam
-    break); its height is ``domain.depth``."""
+    """A dam break: a water column against the left wall instead of a full flume."""
 
-    width: float = _float(0.5, "> 0")
+    width: float = _float(0.5, "> 0", unit="m", doc="the column's width (its height is "
+                          "domain.depth); a multiple of resolution.dp")
 
 
 @dataclass(frozen=True)
 class Gauges:
-    """Wave gauges at positions ``x`` [m], sampled every ``interval`` [s]."""
+    """Free-surface gauges sampled into timeseries.h5 /gauges."""
 
-    x: tuple[float, ...] = _floats((6.0, 10.0, 14.0))
-    interval: float = _float(0.01, "> 0")
+    x: tuple[float, ...] = _floats((6.0, 10.0, 14.0), unit="m", doc="positions, beyond the "
+                                   "piston's stroke and before the end wall")
+    interval: float = _float(0.01, "> 0", unit="s", doc="sampling interval (also of the "
+                             "diagnostics, the plate's and the run-up's records)")
 
 
 @dataclass(frozen=True)
 class Probes:
-    """Pressure sensors on the solids' faces (sensors.py): centres ``points`` = [[x, z], ...]
-    [m], each on (within dp of) a wall's or the plate's face, averaging over ``size`` [m]
-    along the face (0: a point), sampled every ``interval`` [s] (0: every time step) into
-    timeseries.h5 /probes."""
+    """Pressure sensors on the solids' faces sampled into timeseries.h5 /probes
+    (sensors.py)."""
 
-    points: tuple[tuple[float, float], ...] = _vertices((), least=1)
-    size: float = _float(0.0, ">= 0")
-    interval: float = _float(0.0, ">= 0")
+    points: tuple[tuple[float, float], ...] = _vertices(
+        (), least=1, doc="centres [[x, z], ...], each within dp of a wall's or the plate's "
+        "face (moved onto it)")
+    size: float = _float(0.0, ">= 0", unit="m", doc="the sensor's length along its face, "
+                         "over which it averages (0: a point)")
+    interval: float = _float(0.0, ">= 0", unit="s", doc="sampling interval (0: every time "
+                             "step)")
 
 
 @dataclass(frozen=True)
 class Output:
-    """Snapshot interval [s], whether to write VTU files, and the wall time [s] between
-    checkpoints (0: only when the run is stopped by a signal)."""
+    """What is written and how often."""
 
-    interval: float = _float(0.1, "> 0")
-    vtu: bool = _bool(True)
-    checkpoint: float = _float(600.0, ">= 0")
+    interval: float = _float(0.1, "> 0", unit="s", doc="VTU snapshots and timeseries.h5 "
+                             "flushes")
+    vtu: bool = _bool(True, doc="write particles_NNNNNN.vtu and particles.pvd")
+    checkpoint: float = _float(600.0, ">= 0", unit="s", doc="wall time between checkpoints "
+                               "(0: only when stopped by a signal)")
 
 
 @dataclass(frozen=True)
 class Scene:
     """A complete scene; optional sections are ``None`` when absent."""
 
-    name: str = _name("solitary_flume")
+    name: str = _name("solitary_flume", doc="the scene's name: outputs/<name>/ by "
+                      "default")
     domain: Domain = field(default_factory=Domain, metadata={"section": Domain})
     resolution: Resolution = field(
         default_factory=Resolution, metadata={"section": Resolution}

@@ -6,7 +6,8 @@ values (`wavemaker.height=0.02,resolution.dp=0.01`). The table (sweep.csv, sweep
 sweep.json) has a row per run: its values, status, particles, steps, wall time, and the
 metrics `sphwave validate` reports (crest height and time at each gauge, the celerity
 between the first and last gauge and its error against sqrt(g (h + H))), and with a plate the
-peak wave force and pressure on it. `sweep.png` plots one metric against the first swept key.
+peak wave force and pressure on it, with pressure sensors each one's peaks and arrival
+(analysis/impact.py). `sweep.png` plots one metric against the first swept key.
 """
 
 from __future__ import annotations
@@ -98,6 +99,10 @@ def sweep_metrics(outdir: Path, scene: Scene) -> dict:
         p = position_metrics(outdir, scene)
         row["peak_force_N_per_m"] = p["max_wave_force_N_per_m"]
         row["peak_pressure_Pa"] = p["max_wave_pressure_Pa"]
+    if scene.probes is not None:
+        from sphwave.analysis.impact import sensor_metrics
+
+        row |= sensor_metrics(outdir, scene)
     return row
 
 

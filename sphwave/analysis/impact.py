@@ -1,0 +1,51 @@
+"""Impact pressures from a run's pressure sensors (/probes in timeseries.h5, sensors.py).
+
+For a dam break of column height H (domain.depth), each sensor's record is read as the
+impact literature reads it (e.g. Lobovsky et al. 2014): pressure as p / (rho0 g H), time as
+T = t sqrt(g / H). Per sensor: the raw peak and its time, the peak of the running mean over
+`window` seconds (what a transducer and its amplifier's bandwidth pass of an acoustic
+spike), and the first time the sensor reads more than `wet` rho0 g H (the flow's arrival).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from sphwave.scene import Scene
+
+
+def running_mean(t: np.ndarray, p: np.ndarray, window: float) -> np.ndarray:
+    """The mean of p over [t - window, t] at each t, for unevenly spaced samples (the
+    trapezoidal rule on the cumulative integral, linearly interpolated at t - window)."""
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t))])
+    start = np.clip(t - window, t[0], None)
+    span = t - start
+    back = integral - np.interp(start, t, integral)
+    out = p.copy()
+    out[span > 0] = back[span > 0] / span[span > 0]
+    return out
+
+
+def sensor_metrics(outdir: str | Path, scene: Scene, window: float = 0.001,
+                   wet: float = 0.05) -> dict[str, float]:
+    """{peak_z0.0292: p/(rho0 g H), peak_T_z0.0292: T, peak_mean_z0.0292, arrival_T_z0.0292,
+    ...} for each sensor, named by its height (or x on the bed)."""
+    with h5py.File(Path(outdir) / "timeseries.h5") as f:
+        t, p, pts = f["probes/time"][:], f["probes/pressure"][:], f["probes/points"][:]
+    big, g = scene.domain.depth, scene.fluid.gravity
+    scale, clock = scene.fluid.rho0 * g * big, math.sqrt(g / big)
+    row: dict[str, float] = {}
+    for j, (x, z) in enumerate(pts):
+        tag = f"z{z:g}" if z > 0.0 else f"x{x:g}"
+        star = p[:, j] / scale
+        k = int(np.argmax(star))
+        row[f"peak_{tag}"] = float(star[k])
+        row[f"peak_T_{tag}"] = float(t[k] * clock)
+        row[f"peak_mean_{tag}"] = float(running_mean(t, star, window).max())
+        arrived = np.flatnonzero(star > wet)
+        row[f"arrival_T_{tag}"] = float(t[arrived[0]] * clock) if arrived.size else math.nan
+    return row
