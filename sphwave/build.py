@@ -59,7 +59,7 @@ def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:
     return None
 
 
-BYTES_PER_PARTICLE = 1024  # measured 491-536 B of arrays at the peak (docs/validation.md)
+BYTES_PER_PARTICLE = 1024  # measured 491-536 B of arrays at the peak (docs/validation_history.md)
 
 
 def estimated_particles(scene: Scene) -> int:

@@ -1,4 +1,5 @@
-"""Command line: `sphwave run | bench | gauges | render | scenes | validate | study | sweep`."""
+"""Command line: `sphwave run | bench | gauges | render | scenes | validate | study | sweep |
+report`."""
 
 from __future__ import annotations
 
@@ -211,6 +212,20 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report(args: argparse.Namespace) -> int:
+    import shutil
+
+    from sphwave.studies.report import report
+
+    path = report(Path(args.outroot), args.only, args.analyse_only, args.workers,
+                  not args.quiet)
+    print(f"wrote {path}")
+    if args.docs:
+        shutil.copyfile(path, Path("docs") / "validation.md")
+        print("copied it to docs/validation.md")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     from sphwave.provenance import version
 
@@ -323,7 +338,23 @@ def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
         p.add_argument("--scheduler", metavar="ADDRESS",
                        help="submit the runs to a running Dask scheduler, e.g. "
                             "tcp://host:8786")
-    return positions, ladder, sweep
+    report = sub.add_parser(
+        "report", help="the validation report: run its parts and write validation.md",
+        description="Run the report's parts (flume, still, dam_break, plate, speed; or those "
+                    "named by --only) into OUTROOT, reusing finished runs and resuming "
+                    "stopped ones, and write OUTROOT/validation.md from every finished run, "
+                    "headed by the commit, the date and the machine.")
+    report.add_argument("outroot", help="where the runs go, e.g. outputs/report")
+    report.add_argument("--only", nargs="+", metavar="PART", help="run only these parts")
+    report.add_argument("--analyse-only", action="store_true",
+                        help="run nothing: write the report from the runs already there")
+    report.add_argument("--docs", action="store_true",
+                        help="also copy the report to docs/validation.md")
+    report.add_argument("--workers", type=int, metavar="N",
+                        help="run each part on a local Dask cluster of N workers")
+    report.add_argument("--quiet", "-q", action="store_true", help="no progress line")
+    report.set_defaults(func=_report)
+    return positions, ladder, sweep, report
 
 
 def _add_threads(*parsers) -> None:

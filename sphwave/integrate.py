@@ -16,7 +16,7 @@ by 1 + (w dt)^4 / 8 per step, at w^4 dt^3 / 8 per second: slowly, but nothing da
 the only viscosity is molecular. In the 1 m still tank with laminar viscosity alone it grew
 to 1.64 % of sqrt(g h) by 4.6 s at 10 ppd and to 3.4 % by 5 s at 20 ppd (twice the rate, as
 w ~ c0/dp predicts); the Verlet update, which alternates density and velocity like position
-and velocity, does not grow (tests/test_numerics.py; docs/validation.md, Still water).
+and velocity, does not grow (tests/test_numerics.py; docs/validation_history.md, Still water).
 Both are second order; both cost two force evaluations per step.
 
 The position takes its velocity by the trapezoidal rule and the XSPH correction (seed Eq. 13)

@@ -226,7 +226,7 @@ class Physics:
                                    "(only with a [plate])")
     wall_repulsion: str = _choice("none", "none", "lennard_jones", doc="the same force from "
                                   "the bed, the end wall and a standing piston (impulsive "
-                                  "and steep pistons: docs/validation.md, Hard cases)")
+                                  "and steep pistons: docs/validation_history.md, Hard cases)")
     piston_repulsion: str = _choice("lennard_jones", "none", "lennard_jones", doc="the same "
                                     "force from a moving piston (without it fluid crossed the "
                                     "stopped piston's face; docs/method.md, Wall repulsion)")

@@ -5,7 +5,7 @@ A lattice start with hydrostatic densities is not that equilibrium: at the free 
 at the walls the kernel is cut off, and the particles there feel a net force. In the 1 m
 still tank at 10 particles per depth the surface particle at each wall drops by one spacing
 in the first 0.25 s, at 2.3 % of sqrt(g h), and the sound waves it sends out keep the
-speed near 1 % for a second (docs/validation.md, Still water).
+speed near 1 % for a second (docs/validation_history.md, Still water).
 
 Settling runs the same solver with the piston held and the fluid velocity damped after
 every step, v <- v / (1 + dt / tau) (implicit, so stable for any dt), tau = 4 h / c0, the

@@ -5,7 +5,9 @@ import tomllib
 from dataclasses import MISSING, fields
 from pathlib import Path
 
-from sphwave.scene import Scene
+import pytest
+
+from sphwave.scene import Scene, SceneError, scene_from_dict
 from sphwave.scenedoc import scenes_markdown
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -56,3 +58,22 @@ def test_scenes_md_lists_every_key_with_the_schemas_default():
                 continue
             value = tomllib.loads(f"v = {written}")["v"]
             assert value == lists(default), f"{f.name}.{g.name}: docs {written}, schema {default!r}"
+
+
+def test_scenes_md_lists_the_choices_the_parser_accepts():
+    """For every key that takes one of a set of words, the words docs/scenes.md lists are
+    those the error for a bad value names."""
+    rows = {}
+    section = ""
+    for line in SCENES_MD.read_text(encoding="utf-8").splitlines():
+        if m := re.match(r"## \[(\w+)\]", line):
+            section = m.group(1)
+        elif m := re.match(r"\| `(\w+)` \| string \| [^|]+ \| [^|]+ \| ([^|]+) \|", line):
+            rows[(section, m.group(1))] = re.findall(r'"([^"]*)"', m.group(2))
+    choices = {k: v for k, v in rows.items() if v}
+    assert ("physics", "kernel") in choices and ("wavemaker", "theory") in choices
+    for (section, key), listed in choices.items():
+        with pytest.raises(SceneError) as err:
+            scene_from_dict({section: {key: "?"}})
+        named = re.findall(r"'([^']*)'", str(err.value).split("must be one of")[1])
+        assert sorted(named) == sorted(listed), f"{section}.{key}"

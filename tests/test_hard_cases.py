@@ -237,7 +237,7 @@ def test_plate_at_free_surface_full(tmp_path):
 def test_long_still_water_with_plate(tmp_path):
     """30 s of still water with the plate at B, after 1 s of settling before t = 0, with
     Monaghan's artificial viscosity (alpha = 0.01, as DualSPHysics runs still water) beside the
-    laminar and the walls' Lennard-Jones force: not the seed's physics (docs/validation.md,
+    laminar and the walls' Lennard-Jones force: not the seed's physics (docs/validation_history.md,
     Hard cases, says so). No drift, no spurious currents above 1 % of sqrt(g h) from t = 0, no
     particle settling through the plate. Measured 2026-12-15 (Verlet density update, one copy
     of the plate's own rows beside its ends; 805 s): largest speed 0.91 % at 0.43 s, 0.14-0.90

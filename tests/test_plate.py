@@ -164,7 +164,7 @@ def test_fluid_beside_an_end_sees_one_copy_of_the_plate_whatever_its_height():
     """Beside an end the fluid sees the plate's own rows of one set only. The row level with
     a one-row plate (10 ppd) sits on the mid-plane; when the copy it saw followed its side
     of the mid-plane, a vibration of 1e-9 m switched it, and the particles at the plate's
-    ends burst in 30 s of still water (docs/validation.md, Hard cases)."""
+    ends burst in 30 s of still water (docs/validation_history.md, Hard cases)."""
     particles, flume, _ = build_geometry(plate_scene("B"))
     thin = flume.plate.visibility
     plate = (particles.kind == PLATE_TOP) | (particles.kind == PLATE_BOTTOM)

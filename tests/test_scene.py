@@ -2,27 +2,20 @@
 
 from __future__ import annotations
 
-import re
 import tomllib
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 import pytest
 
 from sphwave.scene import (
-    Bed,
-    Column,
     Domain,
-    Fluid,
     Gauges,
     Output,
-    Physics,
     Plate,
     Resolution,
     Scene,
     SceneError,
-    Time,
     Wavemaker,
     apply_overrides,
     load_scene,
@@ -334,56 +327,6 @@ def test_wavemaker_kind_none() -> None:
 
 
 README = Path(__file__).parents[1] / "README.md"
-
-
-def _documented_keys() -> dict[str, dict[str, str]]:
-    """{section: {key: the text in brackets}} from the README's "Sections and keys"."""
-    text = README.read_text()
-    para = text[text.index("Sections and keys"):]
-    para = " ".join(para[: para.index("\n\n")].split())
-    docs: dict[str, dict[str, str]] = {}
-    for part in re.split(r"`\[(\w+)\]`", para)[1:]:
-        if re.fullmatch(r"\w+", part):
-            section = docs.setdefault(part, {})
-        else:
-            section.update(re.findall(r"(\w+) \[([^\]]*)\]", part))
-    return docs
-
-
-def _allowed(section: str, key: str) -> list[str]:
-    """The choices a key accepts, from the error a bad value gets."""
-    with pytest.raises(SceneError) as err:
-        scene_from_dict({section: {key: "?"}})
-    return re.findall(r"'([^']*)'", str(err.value).split("must be one of")[1])
-
-
-SECTIONS = {"domain": Domain, "resolution": Resolution, "fluid": Fluid, "physics": Physics,
-            "time": Time, "wavemaker": Wavemaker, "plate": Plate, "column": Column,
-            "gauges": Gauges, "output": Output, "bed": Bed}
-
-
-def test_every_key_and_default_is_documented_in_the_readme() -> None:
-    docs = _documented_keys()
-    assert set(docs) == set(SECTIONS)
-    for name, section in SECTIONS.items():
-        assert set(docs[name]) == {f.name for f in fields(section)}, name
-        for f in fields(section):
-            default, text = getattr(section(), f.name), docs[name][f.name]
-            where = f"{name}.{f.name} [{text}]"
-            if text.startswith("required"):  # its default alone is not a valid scene
-                with pytest.raises(SceneError, match=f"{name}.{f.name}"):
-                    scene_from_dict({name: {}})
-            elif isinstance(default, bool):
-                assert text == str(default).lower(), where
-            elif isinstance(default, tuple):
-                assert tuple(float(v) for v in text.split(",")) == default, where
-            elif isinstance(default, str) and '"' in text:  # a choice: the default first
-                listed = re.findall(r'"([^"]*)"', text)
-                assert listed[0] == default, where
-                if name != "plate":  # plate.position takes a letter or a height
-                    assert sorted(listed) == sorted(_allowed(name, f.name)), where
-            else:
-                assert float(text) == default, where
 
 
 def test_missing_file(tmp_path: Path) -> None:

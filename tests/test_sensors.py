@@ -93,7 +93,7 @@ def test_wall_sensors_read_hydrostatic_pressure(settled_tank):
     is within 1 % (the issue's bar) of rho g (h - z), h the still depth. Measured: 0.12-0.61 %.
     At 10 ppd the sensor at 3h/4, 2.5 dp under the surface, reads 5 % high: the kernel there
     reaches the top row, which settles at twice its hydrostatic pressure (200 Pa, not 98 Pa;
-    docs/validation.md, Pressure sensors)."""
+    docs/validation_history.md, Pressure sensors)."""
     out, points = settled_tank
     with h5py.File(out / "timeseries.h5") as f:
         t, p = f["probes/time"][:], f["probes/pressure"][:]
@@ -114,3 +114,22 @@ def test_sensors_from_the_files_are_the_in_run_sensors(settled_tank):
     assert len(rows) == 3  # t = 0, 0.5, 1
     np.testing.assert_allclose(g["sensor_pressure"], p_run[rows], rtol=1e-9)
     np.testing.assert_allclose(g["sensors"], points, atol=1e-15)  # moved onto the faces
+
+
+def test_running_mean_of_unevenly_sampled_records():
+    """The mean of f = t^2 over [t - w, t], against its integral ((t^3 - (t - w)^3) / 3w),
+    on steps of 0.2-1 ms as a run's varying dt gives them. Error bound: the trapezoidal rule,
+    dt^2 |f''| / 12, plus the linear interpolation of the running integral at t - w,
+    dt^2 |f'| / 8, divided by w."""
+    from sphwave.analysis.impact import running_mean
+
+    rng = np.random.default_rng(3)
+    t = np.concatenate([[0.0], np.cumsum(rng.uniform(2e-4, 1e-3, 2000))])
+    w = 0.02
+    got = running_mean(t, t**2, w)
+    full = t >= w
+    exact = (t[full] ** 3 - (t[full] - w) ** 3) / (3 * w)
+    dt = np.diff(t).max()
+    bound = dt**2 * 2.0 / 12 + dt**2 * 2.0 * t.max() / (8 * w)
+    np.testing.assert_allclose(got[full], exact, rtol=0, atol=bound)
+    assert got[0] == 0.0  # no window yet: the sample itself

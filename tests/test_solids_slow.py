@@ -59,7 +59,8 @@ def clearances(outdir: Path) -> dict[str, float]:
 def test_no_fluid_centre_behind_a_solid_surface(tmp_path, case, dp):
     """Measured 2026-12-16 (issue 22), closest approach in spacings: the main job at 10 ppd
     bed 0.25, piston 0.17, end wall 0.30, plate 0.29 (before the piston's foot was raised to
-    its ghost density: bed -0.10, piston -0.03); the flume at 20 ppd: see docs/validation.md."""
+    its ghost density: bed -0.10, piston -0.03); the flume at 20 ppd: see
+    docs/validation_history.md."""
     scene = load_scene(CASES / case, [f"resolution.dp={dp}"])
     make_simulation(scene, tmp_path, progress=False).run()
     near = clearances(tmp_path)

@@ -23,7 +23,7 @@ from sphwave.schedules import TimeInterval
 # from the walls (physics.wall_repulsion), and with Monaghan's artificial viscosity
 # (alpha = 0.01) added, as DualSPHysics runs still water. Each settles for 1 s first: from
 # the bare lattice the surface particle at each wall drops one spacing at 2.3 % sqrt(g h) in
-# the first 0.25 s (docs/validation.md, Still water).
+# the first 0.25 s (docs/validation_history.md, Still water).
 PHYSICS = {
     "laminar": {"viscosity": "laminar"},
     "laminar, wall repulsion": {"viscosity": "laminar", "wall_repulsion": "lennard_jones"},
@@ -72,7 +72,7 @@ def test_spurious_currents_stay_small(tank):
     0.68 %, with alpha = 0.01 0.43 % (20 particles per depth, the seed's physics: 0.35 %).
     Unsettled, the seed's physics peaks at 2.3 % at 0.15 s and 1.007 % at 0.65 s; the seed's
     own density update (time.density_update = "midpoint") grows a sound mode to 1.64 % by
-    4.6 s (docs/validation.md, Still water)."""
+    4.6 s (docs/validation_history.md, Still water)."""
     _, _, speeds = tank
     assert speeds[0, 0] == 0.0  # the log starts at t = 0: settling is not counted in it
     assert speeds[:, 1].max() < 0.01 * math.sqrt(9.81 * 0.2)

@@ -1,6 +1,6 @@
 """The HDF5 time series: flushes append in place to chunked, resizable datasets (a flush
 costs the same however long the run: 3.4 ms at 100 rows, 3.6 ms at 10,000, measured in
-docs/validation.md), and a restored series is written whole, with exactly its rows."""
+docs/validation_history.md), and a restored series is written whole, with exactly its rows."""
 
 from __future__ import annotations
 

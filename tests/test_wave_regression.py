@@ -100,8 +100,8 @@ def wave(run):
 
 def test_crests_are_within_a_few_percent_of_h(wave):
     """10 particles per depth: the accuracy ladder measured crests 2.0-2.9 % above H at
-    x = 2-6 m (docs/validation.md, "What accuracy costs in time"); 4 % leaves room for the shorter
-    flume and nothing for half a wave."""
+    x = 2-6 m (docs/validation_history.md, "What accuracy costs in time"); 4 % leaves room for
+    the shorter flume and nothing for half a wave."""
     for height in wave["crest_height"]:
         assert height / H == pytest.approx(1.0, abs=0.04)
 

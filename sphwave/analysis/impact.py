@@ -5,6 +5,12 @@ impact literature reads it (e.g. Lobovsky et al. 2014): pressure as p / (rho0 g 
 T = t sqrt(g / H). Per sensor: the raw peak and its time, the peak of the running mean over
 `window` seconds (what a transducer and its amplifier's bandwidth pass of an acoustic
 spike), and the first time the sensor reads more than `wet` rho0 g H (the flow's arrival).
+
+The default window, 20 ms, is about twice the time sound takes to cross the column at the
+scheme's sound speed (H / c0 = 8.6 ms in cases/dam_break.toml): WCSPH's impact is a water
+hammer at c0, a few per cent of water's real sound speed, and its raw peak grows without
+bound as dp falls (14, 10, 52 rho0 g H at H/dp = 50, 100, 200), while the 20-ms peak
+converges (docs/validation.md, "Dam-break impact").
 """
 
 from __future__ import annotations
@@ -30,7 +36,7 @@ def running_mean(t: np.ndarray, p: np.ndarray, window: float) -> np.ndarray:
     return out
 
 
-def sensor_metrics(outdir: str | Path, scene: Scene, window: float = 0.001,
+def sensor_metrics(outdir: str | Path, scene: Scene, window: float = 0.02,
                    wet: float = 0.05) -> dict[str, float]:
     """{peak_z0.0292: p/(rho0 g H), peak_T_z0.0292: T, peak_mean_z0.0292, arrival_T_z0.0292,
     ...} for each sensor, named by its height (or x on the bed)."""

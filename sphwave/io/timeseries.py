@@ -3,7 +3,7 @@
 Rows are kept in memory (callbacks and checkpoints read them). The first `flush()` writes
 the file atomically, with every dataset chunked and resizable; later flushes append only the
 rows added since, in place, so a flush costs the same at hour 5 as at minute 1
-(docs/validation.md, "Speed"). A process killed during a flush (a few milliseconds each
+(docs/validation_history.md, "Speed"). A process killed during a flush (a few milliseconds each
 output interval) can leave the file unreadable; `sphwave run --resume` rewrites it from the
 run's checkpoint (checkpoint.py).
 """

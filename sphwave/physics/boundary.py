@@ -5,8 +5,8 @@ the fluid at a ghost node mirrored into the flow (the ghost-node density of Engl
 With the seed's dynamic boundary (Crespo et al. 2007) a wall particle's density evolves only by
 the continuity equation, so wherever the flow past it has a non-zero SPH divergence it drifts
 without limit (measured at the step's corner at A and under the plate's leading edge at C,
-docs/validation.md). Here each wall particle b has a ghost node g = r_b + d_b, its mirror image
-through the nearest point of the fluid region (through the corner point in a corner;
+docs/validation_history.md). Here each wall particle b has a ghost node g = r_b + d_b, its
+mirror image through the nearest point of the fluid region (through the corner point in a corner;
 geometry.py). At g a first-order consistent interpolation over the fluid alone (Liu & Liu 2006;
 physics/mls.py) gives the density and its gradient:
 

@@ -10,18 +10,13 @@ deep, whatever the plate's thickness. The rules:
   - each side sees only its own set; the ghosts only from over/under the plate, where they
     take the place of exactly the fluid that is hidden;
   - beside an end, only the plate's own rows (the end face), of one set (PLATE_BOTTOM)
-    whatever the fluid's height. Choosing the set by the fluid's side of zm, as before
-    2026-12-15, put the fluid row level with a one-row plate (10 ppd) exactly on the switch
-    between the two copies: as it vibrated by a fraction of a millimetre the end face's
-    density jumped, and in 30 s of still water the particles at the plate's ends burst to
-    1.43 % of sqrt(g h) (3 m tank, plate at B; 0.92 % at an end wall with one copy).
+    whatever the fluid's height: a fluid row level with the plate never switches between
+    two copies of the end face.
 Fluid beside an end sees all fluid, so within one kernel support of an end the fluid over
 the plate still sees the fluid beside the end below it (the flow turns round the end there).
-An earlier rule, a line-of-sight test on the segment between the two points, left holes
-in the kernel support near the ends (the hidden fluid and the ghosts did not match) and
-drove 10-20 % of sqrt(g h) of spurious current in still water; this rule keeps still water
-at B as quiet as without a plate (tests/test_plate.py). It costs a few flops per pair and
-is compiled out when the scene has no plate.
+With these rules still water at B is as quiet as without a plate (tests/test_plate.py; the
+rules tried before them and what they did: docs/notebook.md, "The thin plate's rules"). It
+costs a few flops per pair and is compiled out when the scene has no plate.
 """
 
 from __future__ import annotations

@@ -115,6 +115,13 @@ def richardson_order(values: list[float], ppds: list[float]) -> float:
     return math.log(d1 / d2) / math.log(r1)
 
 
+def _plottable(value, log: bool) -> float:
+    """`value`, or nan where a plot cannot show it (not a finite number; <= 0 on a log axis:
+    a rung too short for the wave to pass its gauges has no error to show)."""
+    ok = isinstance(value, int | float) and math.isfinite(value) and (value > 0 or not log)
+    return float(value) if ok else math.nan
+
+
 def _plot(rows: list[dict], errors: list[str], values: list[str], path: Path) -> None:
     """Error against wall time and particle count (log-log) for a flume. For a plate, whose
     reference is its own finest rung, each value divided by the finest one instead: a zero
@@ -124,15 +131,19 @@ def _plot(rows: list[dict], errors: list[str], values: list[str], path: Path) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    curves = ({k: [_plottable(r[k] / rows[-1][k], False) if rows[-1][k] else math.nan
+                   for r in rows] for k in values} if values else
+              {k: [_plottable(r.get(k), True) for r in rows] for k in errors})
+    curves = {k: ys for k, ys in curves.items() if not all(math.isnan(y) for y in ys)}
+    if not curves:  # no rung has a value to show (runs too short for the wave to pass)
+        path.unlink(missing_ok=True)
+        return
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
-    curves = ({k: [r[k] / rows[-1][k] for r in rows] for k in values} if values else
-              {k: [r.get(k) if r.get(k) else float("nan") for r in rows] for k in errors})
     for ax, key, label in ((axes[0], "wall_s", "wall time (s, 2 cores)"),
                            (axes[1], "particles", "particles")):
         xs = [r[key] for r in rows]
         for k, ys in curves.items():
-            if not all(math.isnan(y) for y in ys):
-                (ax.semilogx if values else ax.loglog)(xs, ys, "o-", label=k)
+            (ax.semilogx if values else ax.loglog)(xs, ys, "o-", label=k)
         for r, x in zip(rows, xs, strict=True):
             ax.annotate(f"{r['ppd']:g} ppd", (x, 0.02), xycoords=("data", "axes fraction"),
                         fontsize=7, rotation=90)

@@ -1,0 +1,294 @@
+"""`sphwave report OUTROOT [--only PART ...] [--analyse-only]`: the validation report.
+
+Each part is a set of runs (studies/runs.py: reused when their folder holds the result of the
+same resolved scene, resumed from a checkpoint after a stop) and a section of the report made
+from their rows. The report is written to OUTROOT/validation.md (and, with `--docs`, to
+docs/validation.md), headed by the commit, the date and the machine. Every run's commit is
+read from its own scene.resolved.toml: a part whose runs come from another commit than the
+report's is flagged as such, so one commit names all the numbers or the report says which do
+not. A part not run yet says so, with the command that runs it and its expected cost.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from sphwave.provenance import git_commit
+from sphwave.scene import Scene, SceneError, load_scene
+from sphwave.studies.executors import run_all
+from sphwave.studies.runs import RunSpec, finished_row
+
+
+@dataclass(frozen=True)
+class Part:
+    """One section of the report: its runs, and a table made from their rows."""
+
+    name: str
+    title: str
+    cost: str  # what it takes on 2 cores
+    specs: Callable[[Path], list[RunSpec]]
+    table: Callable[[list[dict]], list[str]]
+    note: str = ""
+
+
+def _flume(outroot: Path) -> list[RunSpec]:
+    from sphwave.studies.sweep import sweep_metrics
+
+    base = load_scene("cases/solitary_flume_short.toml")
+    return [RunSpec(_at(base, dp), outroot / "flume" / f"ppd{round(0.2 / dp)}",
+                    {"ppd": round(0.2 / dp)}, sweep_metrics) for dp in (0.02, 0.01)]
+
+
+def _at(scene: Scene, dp: float, **sections) -> Scene:
+    return replace(scene, resolution=replace(scene.resolution, dp=dp), **sections)
+
+
+def _flume_table(rows: list[dict]) -> list[str]:
+    head = ["ppd", "particles", "steps", "wall time", "crest at x = 6 / 10 / 14 m",
+            "trailing wave at 14 m", "celerity 6 -> 14 m vs sqrt(g(h+H))"]
+    body = [[r["ppd"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
+             " / ".join(f"{r.get(f'crest_over_H_x{x}', math.nan):.3f}" for x in (6, 10, 14))
+             + " H", f"{r.get('trailing_over_H_x14', math.nan):.3f} H",
+             f"{100 * r.get('celerity_error', math.nan):+.2f} %"] for r in rows]
+    return _markdown(head, body)
+
+
+def _still(outroot: Path) -> list[RunSpec]:
+    from sphwave.scene import scene_from_dict
+
+    points = [[x, z] for x in (1.0, 0.0) for z in (0.05, 0.1, 0.15)]
+    specs = []
+    for dp in (0.02, 0.01):
+        scene = scene_from_dict({
+            "name": "still_water", "domain": {"length": 1.0}, "resolution": {"dp": dp},
+            "time": {"end": 5.0, "settle": 1.0}, "output": {"interval": 0.5, "vtu": False},
+            "gauges": {"x": [0.005, 0.5, 0.995], "interval": 0.01},
+            "probes": {"points": points, "size": dp, "interval": 0.01}})
+        specs.append(RunSpec(scene, outroot / "still" / f"ppd{round(0.2 / dp)}",
+                             {"ppd": round(0.2 / dp)}, _still_metrics))
+    return specs
+
+
+def _still_metrics(outdir: Path, scene: Scene) -> dict:
+    """The largest fluid speed after 1 s (/ sqrt(g h)), the gauges' largest |eta| (/ dp) and
+    the sensors' largest error against rho g (h - z), over the last half of the run."""
+    import h5py
+    import numpy as np
+
+    h, g, dp = scene.domain.depth, scene.fluid.gravity, scene.resolution.dp
+    with h5py.File(outdir / "timeseries.h5") as f:
+        t, speed = f["diagnostics/time"][:], f["diagnostics/max_speed"][:]
+        tg, eta = f["gauges/time"][:], f["gauges/eta"][:]
+        tp, p, pts = f["probes/time"][:], f["probes/pressure"][:], f["probes/points"][:]
+    late = tp >= 0.5 * scene.time.end
+    hydro = scene.fluid.rho0 * g * (h - pts[:, 1])
+    return {"max_speed_over_c": float(speed[t >= 1.0].max() / math.sqrt(g * h)),
+            "max_eta_over_dp": float(np.abs(eta[tg >= 0.5 * scene.time.end]).max() / dp),
+            "sensor_error": float(np.abs(p[late] / hydro - 1.0).max())}
+
+
+def _still_table(rows: list[dict]) -> list[str]:
+    head = ["ppd", "particles", "wall time", "largest speed after 1 s / sqrt(g h)",
+            "gauges at dp/4 from each wall and mid-tank, largest eta / dp",
+            "wall sensors at 1/4, 1/2, 3/4 depth, largest error vs rho g (h - z)"]
+    body = [[r["ppd"], f"{r['particles']:,}", _wall(r), f"{100 * r['max_speed_over_c']:.2f} %",
+             f"{r['max_eta_over_dp']:.3f}", f"{100 * r['sensor_error']:.2f} %"] for r in rows]
+    return _markdown(head, body)
+
+
+# the case's own options (Molteni delta-SPH, DBC walls); Fourtakas' correction and the MLS
+# filter with ghost-node walls changed the 20-ms peaks by less than the resolution did, at up
+# to twice the cost (docs/notebook.md, 2026-12-17), so the report runs the defaults only
+DAM_OPTIONS = {"molteni": []}
+WINDOWS = (0.0, 0.001, 0.01, 0.02)
+
+
+def _dam_break(outroot: Path) -> list[RunSpec]:
+    specs = []
+    for option, overrides in DAM_OPTIONS.items():
+        for n in (50, 100, 200):
+            scene = load_scene("cases/dam_break.toml", [*overrides, f"resolution.dp={0.292 / n}",
+                                                        "time.end=0.6", "output.vtu=false"])
+            specs.append(RunSpec(scene, outroot / "dam_break" / f"{option},H_dp={n}",
+                                 {"options": option, "H_over_dp": n}, _impact_metrics))
+    return specs
+
+
+def _impact_metrics(outdir: Path, scene: Scene) -> dict:
+    """analysis.impact.sensor_metrics for each of WINDOWS, keys prefixed w<window>_."""
+    from sphwave.analysis.impact import sensor_metrics
+
+    return {f"w{w:g}_{k}": v for w in WINDOWS for k, v in sensor_metrics(outdir, scene, w).items()}
+
+
+def _dam_table(rows: list[dict]) -> list[str]:
+    head = ["options", "H/dp", "wall time", *(f"{z} H: {w}" for z in ("0.1", "0.3")
+                                            for w in ("raw", "1 ms", "10 ms", "20 ms"))]
+    body = []
+    for r in rows:
+        cells = []
+        for z in ("z0.0292", "z0.0876"):
+            for w in WINDOWS:
+                key = f"w{w:g}_peak_mean_{z}" if w > 0 else f"w0_peak_{z}"
+                cells.append(f"{r.get(key, math.nan):.2f}")
+        body.append([r["options"], r["H_over_dp"], _wall(r), *cells])
+    return _markdown(head, body)
+
+
+def _plate(outroot: Path) -> list[RunSpec]:
+    from sphwave.studies.plate_positions import position_specs
+
+    base = load_scene("cases/solitary_plate.toml", ["resolution.dp=0.01", "domain.length=16.0",
+                                                    "time.end=14.0", "output.interval=0.5"])
+    return position_specs(base, outroot / "plate")
+
+
+def _plate_table(rows: list[dict]) -> list[str]:
+    from sphwave.analysis.plate import read_seed_table
+
+    seed = read_seed_table()
+    head = ["position", "wall time", "max H/h at gauge I / II / III (ours)", "seed's Table 2",
+            "p* (ours)", "F* (ours)", "seed's Table 5 p*, F*"]
+    body = []
+    for r in rows:
+        s = seed.get(r["position"], {})
+        ours = " / ".join(f"{r.get(f'max_H_over_h_gauge_{g}', math.nan):.4f}"
+                          for g in ("I", "II", "III"))
+        theirs = " / ".join(f"{s.get(f'max_H_over_h_gauge_{g}', math.nan):.4f}"
+                            for g in ("I", "II", "III"))
+        body.append([r["position"], _wall(r), ours, theirs,
+                     f"{r.get('max_nondim_pressure', math.nan):.2f}",
+                     f"{r.get('max_nondim_force', math.nan):.2f}",
+                     f"{s.get('max_nondim_pressure', math.nan):.3g}, "
+                     f"{s.get('max_nondim_force', math.nan):.3g}"])
+    return _markdown(head, body)
+
+
+def _speed(outroot: Path) -> list[RunSpec]:
+    base = load_scene("cases/dualsphysics_plate.toml")
+    ours = load_scene("cases/dualsphysics_plate.toml", [
+        "resolution.coefh=2.0", "physics.kernel=wendland", "physics.density_filter=mls",
+        "physics.xsph=0.5", "physics.density_diffusion=none", "physics.boundary=mdbc"])
+    return [RunSpec(base, outroot / "speed" / "dualsphysics_settings",
+                    {"settings": "DualSPHysics' (cubic h = 1.3 dp, DBC, Molteni 0.1)"}),
+            RunSpec(ours, outroot / "speed" / "sphwave_defaults",
+                    {"settings": "ours (Wendland h = 2 dp, MLS, XSPH 0.5, ghost-node walls)"})]
+
+
+def _speed_table(rows: list[dict]) -> list[str]:
+    head = ["settings", "particles", "steps", "wall time for 0.5 s", "M particle-steps/s",
+            "DualSPHysics 5.4 CPU, its settings (project anchor, 2026-12-16)"]
+    body = [[r["settings"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
+             f"{r['particles'] * r['steps'] / r['wall_s'] / 1e6:.2f}", "53.5 s"] for r in rows]
+    return _markdown(head, body)
+
+
+PARTS = {p.name: p for p in (
+    Part("flume", "The seed's solitary wave in the 18 m flume (H/h = 0.12, to 13 s)",
+         "about 45 minutes", _flume, _flume_table,
+         "Crests are eta = z_surface - h (kernel-sum surface, every 0.01 s) over H; the "
+         "trailing wave is the largest |eta| after the crest has passed."),
+    Part("still", "Still water (1 m tank, settled 1 s, then 5 s)", "about 3 minutes",
+         _still, _still_table),
+    Part("dam_break", "Dam-break impact on the far wall (cases/dam_break.toml, to 0.6 s)",
+         "about 12 minutes", _dam_break, _dam_table,
+         "Peak p / (rho0 g H) of each sensor (H = 0.292 m, the column's height), raw (every "
+         "step) and of running means over 1, 10 and 20 ms (analysis/impact.py)."),
+    Part("plate", "The plate at A-D, 20 particles per depth, next to the seed's tables",
+         "about 3 hours", _plate, _plate_table,
+         "p* and F*: the wave pressure at gauge II and force, 0.1-s running means, over "
+         "rho0 g H and rho0 g H L (analysis/plate.py); the seed does not state its own "
+         "normalisation, so its Table 5 stands beside ours, not against it."),
+    Part("speed", "Speed: DualSPHysics' solitary wave over a plate, 0.5 s",
+         "about 1 minute", _speed, _speed_table),
+)}
+
+
+def _wall(row: dict) -> str:
+    s = row.get("wall_s", math.nan)
+    return f"{s:,.0f} s" if s >= 10 else f"{s:.1f} s"
+
+
+def _markdown(head: list[str], body: list[list]) -> list[str]:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    return lines + ["| " + " | ".join(str(c) for c in row) + " |" for row in body]
+
+
+def run_commit(outdir: Path) -> str:
+    """The commit a run's scene.resolved.toml names ("" if none)."""
+    try:
+        for line in (outdir / "scene.resolved.toml").read_text().splitlines():
+            if line.startswith("# git_commit:"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return ""
+
+
+def machine() -> str:
+    """Cores, CPU model and memory of this machine."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
+    return f"{os.cpu_count()} cores, {model}, {mem:.0f} GiB"
+
+
+def section(part: Part, specs: list[RunSpec], rows: list[dict | None], commit: str) -> list[str]:
+    """The part's heading, table and note; what is missing or from another commit said."""
+    out = [f"## {part.title}", ""]
+    done = [r for r in rows if r is not None]
+    if not done:
+        return out + [f"Not run on this commit: `sphwave report OUTROOT --only {part.name}` "
+                      f"({part.cost} on 2 cores).", ""]
+    out += part.table(done)
+    if part.note:
+        out += ["", part.note]
+    others = sorted({c for s in specs if (c := run_commit(s.outdir)) and c != commit})
+    if others or len(done) < len(specs):
+        out += ["", f"**Incomplete on this commit:** {len(done)} of {len(specs)} runs done"
+                + (f"; runs from other commits: {', '.join(c[:12] for c in others)}"
+                   if others else "") + "."]
+    stopped = [r for r in done if r.get("status") != "ok"]
+    out += [f"- stopped by the watchdog: {r.get('message', '')}" for r in stopped]
+    return out + [""]
+
+
+def report(outroot: Path, only: list[str] | None = None, analyse_only: bool = False,
+           workers: int | None = None, progress: bool = True,
+           parts: dict[str, Part] | None = None) -> Path:
+    """Run the parts named in `only` (all if None; none with `analyse_only`) and write
+    OUTROOT/validation.md from every part's finished runs (`parts`: PARTS)."""
+    parts = PARTS if parts is None else parts
+    unknown = sorted(set(only or ()) - set(parts))
+    if unknown:
+        raise SceneError(f"report --only {' '.join(unknown)}: unknown part; the parts are "
+                         f"{', '.join(parts)}")
+    outroot.mkdir(parents=True, exist_ok=True)
+    commit = git_commit()
+    chosen = [] if analyse_only else (only or list(parts))
+    lines = ["# Validation report", "",
+             f"Made by `sphwave report` on commit `{commit or 'unknown'}`, "
+             f"{time.strftime('%Y-%m-%d')}, on {machine()}. Every table gives each run's "
+             "wall time; a part from another commit, or not run, says so. Measurements from "
+             "earlier commits, dated, with the seed's tables and the hard cases' energy "
+             "budgets: [validation_history.md](validation_history.md).", ""]
+    for name, part in parts.items():
+        specs = part.specs(outroot)
+        if name in chosen:
+            run_all(specs, workers, None, progress)
+        lines += section(part, specs, [finished_row(s) for s in specs], commit)
+    path = outroot / "validation.md"
+    path.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
+    return path

@@ -1,0 +1,58 @@
+"""`sphwave report`: runs its parts, reuses finished runs, and names one commit or says
+which runs are from another."""
+
+import pytest
+
+from sphwave.cli import main
+from sphwave.scene import SceneError, scene_from_dict
+from sphwave.studies.report import PARTS, Part, report
+from sphwave.studies.runs import RunSpec
+
+
+def tank_part(name="tank"):
+    def specs(outroot):
+        scene = scene_from_dict({"name": "tank", "domain": {"length": 0.4},
+                                 "resolution": {"dp": 0.04}, "time": {"end": 0.01},
+                                 "output": {"interval": 0.01, "vtu": False}})
+        return [RunSpec(scene, outroot / name / "run", {"case": "tank"})]
+
+    return Part(name, "A tiny tank", "seconds", specs,
+                lambda rows: [f"| {r['case']} | {r['steps']} |" for r in rows])
+
+
+def test_report_runs_reuses_and_names_the_commit(tmp_path):
+    parts = {"tank": tank_part(), "later": tank_part("later")}
+    path = report(tmp_path, only=["tank"], progress=False, parts=parts)
+    text = path.read_text()
+    assert "Made by `sphwave report` on commit" in text and " cores, " in text
+    assert "| tank |" in text
+    assert "Not run on this commit: `sphwave report OUTROOT --only later`" in text
+    log = tmp_path / "tank" / "run" / "run.log"
+    first = log.read_text()
+    report(tmp_path, only=["tank"], progress=False, parts=parts)  # reused, not rerun
+    assert log.read_text() == first
+
+
+def test_report_flags_runs_from_another_commit(tmp_path):
+    parts = {"tank": tank_part()}
+    report(tmp_path, progress=False, parts=parts)
+    resolved = tmp_path / "tank" / "run" / "scene.resolved.toml"
+    lines = resolved.read_text().splitlines()
+    lines = [("# git_commit: 0123456789abcdef" if x.startswith("# git_commit:") else x)
+             for x in lines]
+    resolved.write_text("\n".join(lines) + "\n")
+    text = report(tmp_path, analyse_only=True, progress=False, parts=parts).read_text()
+    assert "runs from other commits: 0123456789ab" in text
+
+
+def test_report_refuses_an_unknown_part(tmp_path):
+    with pytest.raises(SceneError, match="unknown part; the parts are flume, still"):
+        report(tmp_path, only=["plates"], progress=False)
+
+
+def test_the_real_parts_resolve_their_scenes(tmp_path, capsys):
+    """With nothing run, every real part builds its runs' scenes and says it was not run."""
+    assert main(["report", str(tmp_path), "--analyse-only"]) == 0
+    text = (tmp_path / "validation.md").read_text()
+    for name in PARTS:
+        assert f"--only {name}`" in text
