@@ -95,7 +95,7 @@ def _still_metrics(outdir: Path, scene: Scene) -> dict:
 
 def _still_table(rows: list[dict]) -> list[str]:
     head = ["ppd", "particles", "wall time", "largest speed after 1 s / sqrt(g h)",
-            "gauges at dp/4 from each wall and mid-tank, largest eta / dp",
+            "gauges 5 mm from each wall and mid-tank, largest eta / dp",
             "wall sensors at 1/4, 1/2, 3/4 depth, largest error vs rho g (h - z)"]
     body = [[r["ppd"], f"{r['particles']:,}", _wall(r), f"{100 * r['max_speed_over_c']:.2f} %",
              f"{r['max_eta_over_dp']:.3f}", f"{100 * r['sensor_error']:.2f} %"] for r in rows]
@@ -189,6 +189,58 @@ def _speed_table(rows: list[dict]) -> list[str]:
     return _markdown(head, body)
 
 
+HARD = {  # the hard cases as tests/test_hard_cases.py runs them by default (its short versions)
+    "dam break, a/25 to T = 9.8": ("dam_break.toml", []),
+    "steep wave H/h = 0.5 breaking over a plate at C, 4 m flume, 10 ppd, 3.5 s": (
+        "steep_solitary_plate.toml", ["domain.length=4.0", "plate.start=1.5",
+                                      "gauges.x=[1.0,2.0]", "time.end=3.5",
+                                      "resolution.dp=0.02"]),
+    "impulsive piston at 0.2 m/s, 10 ppd, 1.5 s": ("impulsive_piston.toml",
+                                                   ["time.end=1.5", "resolution.dp=0.02"]),
+    "the seed's wave over the plate at D (in the surface), 10 ppd, 13 s": (
+        "solitary_plate.toml", ["plate.position=D"]),
+}
+
+
+def _hard(outroot: Path) -> list[RunSpec]:
+    specs = []
+    for i, (label, (case, overrides)) in enumerate(HARD.items()):
+        scene = load_scene(f"cases/{case}", [*overrides, "output.vtu=false"])
+        specs.append(RunSpec(scene, outroot / "hard" / f"{i}_{Path(case).stem}",
+                             {"case": label}, _stability_metrics))
+    return specs
+
+
+def _stability_metrics(outdir: Path, scene: Scene) -> dict:
+    """From /diagnostics: the density range, the fluid's mass change, the deepest fluid
+    centre behind a solid's surface (dp), and the largest gain of the total energy over its
+    start (the scheme conserves kinetic + potential + elastic energy; only a piston adds)."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(outdir / "timeseries.h5") as f:
+        d = {k: f[f"diagnostics/{k}"][:] for k in (
+            "rho_min", "rho_max", "mass", "max_penetration", "kinetic_energy",
+            "potential_energy", "elastic_energy", "wall_elastic_energy")}
+    energy = (d["kinetic_energy"] + d["potential_energy"] + d["elastic_energy"]
+              + d["wall_elastic_energy"])
+    return {"rho_min": float(d["rho_min"].min()), "rho_max": float(d["rho_max"].max()),
+            "mass_change": float(np.abs(d["mass"] - d["mass"][0]).max() / d["mass"][0]),
+            "max_penetration_dp": float(np.nanmax(d["max_penetration"]) / scene.resolution.dp),
+            "energy_gain": float(energy.max() / energy[0] - 1.0)}
+
+
+def _hard_table(rows: list[dict]) -> list[str]:
+    head = ["case", "status", "particles", "steps", "wall time", "density (kg/m^3)",
+            "mass change", "deepest fluid centre behind a surface",
+            "largest total energy over its start"]
+    body = [[r["case"], r["status"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
+             f"{r['rho_min']:.1f}-{r['rho_max']:.1f}", f"{r['mass_change']:.1e}",
+             f"{r['max_penetration_dp']:.3f} dp", f"{100 * r['energy_gain']:+.2f} %"]
+            for r in rows]
+    return _markdown(head, body)
+
+
 PARTS = {p.name: p for p in (
     Part("flume", "The seed's solitary wave in the 18 m flume (H/h = 0.12, to 13 s)",
          "about 45 minutes", _flume, _flume_table,
@@ -205,6 +257,13 @@ PARTS = {p.name: p for p in (
          "p* and F*: the wave pressure at gauge II and force, 0.1-s running means, over "
          "rho0 g H and rho0 g H L (analysis/plate.py); the seed does not state its own "
          "normalisation, so its Table 5 stands beside ours, not against it."),
+    Part("hard", "Hard cases: stability", "about 10 minutes", _hard, _hard_table,
+         "Density range over every sample; the mass change is the largest relative change of "
+         "the fluid's mass (particles are never created or removed); the depth behind a "
+         "surface is 0 in front of every solid (the watchdog stops a run at 0.25 dp). With a "
+         "moving piston the total energy grows by the piston's work; the energy budgets, "
+         "with the still twin's drift, are the tests' (tests/test_hard_cases.py) and "
+         "validation_history.md's."),
     Part("speed", "Speed: DualSPHysics' solitary wave over a plate, 0.5 s",
          "about 1 minute", _speed, _speed_table),
 )}
