@@ -24,7 +24,7 @@ def test_report_runs_reuses_and_names_the_commit(tmp_path):
     parts = {"tank": tank_part(), "later": tank_part("later")}
     path = report(tmp_path, only=["tank"], progress=False, parts=parts)
     text = path.read_text()
-    assert "Made by `sphwave report` on commit" in text and " cores, " in text
+    assert "Every number below comes from runs of commit" in text and " cores, " in text
     assert "| tank |" in text
     assert "Not run on this commit: `sphwave report OUTROOT --only later`" in text
     log = tmp_path / "tank" / "run" / "run.log"
@@ -34,15 +34,21 @@ def test_report_runs_reuses_and_names_the_commit(tmp_path):
 
 
 def test_report_flags_runs_from_another_commit(tmp_path):
-    parts = {"tank": tank_part()}
+    """Two parts run here, one run rewritten as if from another commit: the report names the
+    commit most runs come from and flags the other part."""
+    parts = {"tank": tank_part(), "later": tank_part("later")}
     report(tmp_path, progress=False, parts=parts)
-    resolved = tmp_path / "tank" / "run" / "scene.resolved.toml"
+    resolved = tmp_path / "later" / "run" / "scene.resolved.toml"
     lines = resolved.read_text().splitlines()
     lines = [("# git_commit: 0123456789abcdef" if x.startswith("# git_commit:") else x)
              for x in lines]
     resolved.write_text("\n".join(lines) + "\n")
+    parts["third"] = tank_part("third")
+    report(tmp_path, only=["third"], progress=False, parts=parts)
     text = report(tmp_path, analyse_only=True, progress=False, parts=parts).read_text()
     assert "runs from other commits: 0123456789ab" in text
+    assert text.count("runs from other commits") == 1
+    assert "from runs of commit `0123456789abcdef`" not in text
 
 
 def test_report_refuses_an_unknown_part(tmp_path):

@@ -15,6 +15,7 @@ import math
 import os
 import platform
 import time
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -265,7 +266,11 @@ PARTS = {p.name: p for p in (
          "with the still twin's drift, are the tests' (tests/test_hard_cases.py) and "
          "validation_history.md's."),
     Part("speed", "Speed: DualSPHysics' solitary wave over a plate, 0.5 s",
-         "about 1 minute", _speed, _speed_table),
+         "about 1 minute", _speed, _speed_table,
+         "Wall time of the time loop, outputs included, with Numba's cache warm (a first run "
+         "after an install also compiles). This machine's speed swings 1.5x within minutes, "
+         "so a speed claim is a ratio against a fixed commit run interleaved with it in one "
+         "sitting (validation_history.md, Speed)."),
 )}
 
 
@@ -335,19 +340,26 @@ def report(outroot: Path, only: list[str] | None = None, analyse_only: bool = Fa
         raise SceneError(f"report --only {' '.join(unknown)}: unknown part; the parts are "
                          f"{', '.join(parts)}")
     outroot.mkdir(parents=True, exist_ok=True)
-    commit = git_commit()
     chosen = [] if analyse_only else (only or list(parts))
-    lines = ["# Validation report", "",
-             f"Made by `sphwave report` on commit `{commit or 'unknown'}`, "
-             f"{time.strftime('%Y-%m-%d')}, on {machine()}. Every table gives each run's "
-             "wall time; a part from another commit, or not run, says so. Measurements from "
-             "earlier commits, dated, with the seed's tables and the hard cases' energy "
-             "budgets: [validation_history.md](validation_history.md).", ""]
+    done = {}
     for name, part in parts.items():
         specs = part.specs(outroot)
         if name in chosen:
             run_all(specs, workers, None, progress)
-        lines += section(part, specs, [finished_row(s) for s in specs], commit)
+        done[name] = (specs, [finished_row(s) for s in specs])
+    commits = Counter(c for specs, rows in done.values() for s, r in zip(specs, rows, strict=True)
+                      if r is not None and (c := run_commit(s.outdir)))
+    here = git_commit()
+    commit = commits.most_common(1)[0][0] if commits else here
+    written = "" if here == commit else f" (this file written from checkout `{here or 'unknown'}`)"
+    lines = ["# Validation report", "",
+             f"Every number below comes from runs of commit `{commit or 'unknown'}`{written}, "
+             f"made by `sphwave report` on {time.strftime('%Y-%m-%d')}, on {machine()}. Every "
+             "table gives each run's wall time; a part from another commit, or not run, says "
+             "so. Measurements from earlier commits, dated, with the seed's tables and the "
+             "hard cases' energy budgets: [validation_history.md](validation_history.md).", ""]
+    for name, part in parts.items():
+        lines += section(part, *done[name], commit)
     path = outroot / "validation.md"
     path.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return path
