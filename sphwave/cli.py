@@ -220,9 +220,13 @@ def _report(args: argparse.Namespace) -> int:
     path = report(Path(args.outroot), args.only, args.analyse_only, args.workers,
                   not args.quiet)
     print(f"wrote {path}")
-    if args.docs:
-        shutil.copyfile(path, Path("docs") / "validation.md")
-        print("copied it to docs/validation.md")
+    if args.docs:  # the checkout's docs/, wherever the command runs from
+        docs = Path(__file__).resolve().parent.parent / "docs"
+        if not docs.is_dir():
+            raise SceneError(f"--docs: no docs/ folder at {docs.parent} (sphwave is not run "
+                             "from a checkout); copy OUTROOT/validation.md yourself")
+        shutil.copyfile(path, docs / "validation.md")
+        print(f"copied it to {docs / 'validation.md'}")
     return 0
 
 

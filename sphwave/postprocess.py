@@ -167,7 +167,7 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
                                        pts[:, 1])
         if placed:
             result["sensor_pressure"][i] = sensor_pressures(
-                cloud, kern, out.solids.plate, snap.pressure, placed, fl.dp)
+                cloud, kern, out.solids.plate, snap.pressure, placed)
         if plate:
             values = plate_pressures(cloud, kern, fl.plate, snap.pressure, middle)
             for key, value in zip(_PLATE_COLUMNS, values, strict=True):

@@ -202,16 +202,14 @@ def plate_pressures(cloud: Cloud, kern: Kernel, plate, press: np.ndarray,
 
 
 def sensor_pressures(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, press: np.ndarray,
-                     sensors, dp: float) -> np.ndarray:
+                     sensors) -> np.ndarray:
     """Each pressure sensor's reading (sensors.py): the mean over its face of the pressure
     interpolated there (`field`), by the trapezoidal rule; 0 where it is dry (no fluid within
     2h: a transducer in air reads the ambient pressure)."""
-    parts = [s.points(dp) for s in sensors]
-    pts = np.vstack([p for p, _ in parts])
+    pts = np.vstack([s.points for s in sensors])
     values = np.nan_to_num(field(cloud, kern, plate, press, pts[:, 0], pts[:, 1]))
-    ends = np.cumsum([0, *(len(w) for _, w in parts)])
-    return np.array([values[a:b] @ w for (a, b), (_, w) in
-                     zip(zip(ends, ends[1:], strict=False), parts, strict=True)])
+    each = np.split(values, np.cumsum([len(s.weights) for s in sensors])[:-1])
+    return np.array([v @ s.weights for v, s in zip(each, sensors, strict=True)])
 
 
 def piston_force(cloud: Cloud, kern: Kernel, press: np.ndarray, piston_x: float, dp: float,

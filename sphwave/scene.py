@@ -127,11 +127,8 @@ def _floats(default: tuple[float, ...], doc: str, unit: str) -> Any:
     return _spec(default, parse, "a non-empty list of numbers", doc, unit)
 
 
-_WORDS = {2: "two", 3: "three"}
-
-
 def _vertices(default: tuple[tuple[float, float], ...], doc: str, least: int = 2) -> Any:
-    wanted = "one [x, z] pair" if least == 1 else f"{_WORDS.get(least, least)} [x, z] pairs"
+    wanted = {1: "one [x, z] pair", 2: "two [x, z] pairs"}[least]
 
     def parse(path: str, value: Any) -> tuple[tuple[float, float], ...]:
         if not isinstance(value, list | tuple) or len(value) < least:

@@ -17,7 +17,7 @@ moved onto the face, and the whole sensor must fit on that face.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -49,21 +49,26 @@ class Face:
 
 @dataclass(frozen=True)
 class PressureSensor:
-    """A sensor of length `size` centred at `centre` on `face`."""
+    """A sensor of length `size` centred at `centre` on `face`, read at `points` (k, 2) with
+    trapezoidal `weights` summing to 1 (`along`)."""
 
     centre: tuple[float, float]
     size: float
     face: Face
+    points: np.ndarray = field(repr=False, compare=False)
+    weights: np.ndarray = field(repr=False, compare=False)
 
-    def points(self, dp: float) -> tuple[np.ndarray, np.ndarray]:
-        """(points (k, 2), trapezoidal weights summing to 1) along the sensor, <= dp/4 apart."""
-        if self.size == 0.0:
-            return np.array([self.centre]), np.ones(1)
-        k = math.ceil(self.size / (0.25 * dp)) + 1
-        s = np.linspace(-0.5 * self.size, 0.5 * self.size, k)
-        w = np.full(k, 1.0 / (k - 1))
-        w[[0, -1]] *= 0.5
-        return np.array(self.centre) + s[:, None] * self.face.tangent, w
+
+def along(centre: np.ndarray, size: float, face: Face, dp: float
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """(points (k, 2), trapezoidal weights summing to 1) along a sensor, <= dp/4 apart."""
+    if size == 0.0:
+        return centre[None, :], np.ones(1)
+    k = math.ceil(size / (0.25 * dp)) + 1
+    s = np.linspace(-0.5 * size, 0.5 * size, k)
+    w = np.full(k, 1.0 / (k - 1))
+    w[[0, -1]] *= 0.5
+    return centre + s[:, None] * face.tangent, w
 
 
 def faces(flume: Flume) -> list[Face]:
@@ -109,5 +114,6 @@ def place_sensors(flume: Flume, points, size: float, key: str = "probes.points"
                              f"{face.length - s:.4g} m either side); move it or make it "
                              "smaller")
         centre = np.array(face.a) + s * face.tangent
-        sensors.append(PressureSensor((float(centre[0]), float(centre[1])), size, face))
+        sensors.append(PressureSensor((float(centre[0]), float(centre[1])), size, face,
+                                      *along(centre, size, face, flume.dp)))
     return sensors

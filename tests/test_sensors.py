@@ -28,7 +28,7 @@ def test_sensors_are_moved_onto_the_face_they_are_nearest():
     assert [s.face.solid for s in placed] == ["end wall", "piston", "bed", "plate", "plate"]
     np.testing.assert_allclose([s.centre for s in placed], [
         (1.0, 0.1), (0.0, 0.05), (0.3, 0.0), (0.5, top), (0.5, bottom)], atol=1e-15)
-    pts, w = placed[0].points(0.02)
+    pts, w = placed[0].points, placed[0].weights
     assert len(pts) == 5 and w.sum() == pytest.approx(1.0)  # 0.02 m every dp/4 = 5 mm
     assert np.ptp(pts[:, 1]) == pytest.approx(0.02) and np.ptp(pts[:, 0]) == 0.0
 
@@ -121,12 +121,12 @@ def test_running_mean_of_unevenly_sampled_records():
     on steps of 0.2-1 ms as a run's varying dt gives them. Error bound: the trapezoidal rule,
     dt^2 |f''| / 12, plus the linear interpolation of the running integral at t - w,
     dt^2 |f'| / 8, divided by w."""
-    from sphwave.analysis.impact import running_mean
+    from sphwave.analysis.impact import trailing_mean
 
     rng = np.random.default_rng(3)
     t = np.concatenate([[0.0], np.cumsum(rng.uniform(2e-4, 1e-3, 2000))])
     w = 0.02
-    got = running_mean(t, t**2, w)
+    got = trailing_mean(t, t**2, w)
     full = t >= w
     exact = (t[full] ** 3 - (t[full] - w) ** 3) / (3 * w)
     dt = np.diff(t).max()

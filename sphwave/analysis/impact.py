@@ -24,7 +24,7 @@ import numpy as np
 from sphwave.scene import Scene
 
 
-def running_mean(t: np.ndarray, p: np.ndarray, window: float) -> np.ndarray:
+def trailing_mean(t: np.ndarray, p: np.ndarray, window: float) -> np.ndarray:
     """The mean of p over [t - window, t] at each t, for unevenly spaced samples (the
     trapezoidal rule on the cumulative integral, linearly interpolated at t - window)."""
     integral = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(t))])
@@ -38,8 +38,9 @@ def running_mean(t: np.ndarray, p: np.ndarray, window: float) -> np.ndarray:
 
 def sensor_metrics(outdir: str | Path, scene: Scene, window: float = 0.02,
                    wet: float = 0.05) -> dict[str, float]:
-    """{peak_z0.0292: p/(rho0 g H), peak_T_z0.0292: T, peak_mean_z0.0292, arrival_T_z0.0292,
-    ...} for each sensor, named by its height (or x on the bed)."""
+    """{peak_z0.0292: p/(rho0 g H), peak_T_z0.0292: T, peak_mean_z0.0292 and its
+    peak_mean_T_z0.0292, arrival_T_z0.0292, ...} for each sensor, named by its height (or x
+    on the bed); `window` 0 takes the record itself."""
     with h5py.File(Path(outdir) / "timeseries.h5") as f:
         t, p, pts = f["probes/time"][:], f["probes/pressure"][:], f["probes/points"][:]
     big, g = scene.domain.depth, scene.fluid.gravity
@@ -51,7 +52,10 @@ def sensor_metrics(outdir: str | Path, scene: Scene, window: float = 0.02,
         k = int(np.argmax(star))
         row[f"peak_{tag}"] = float(star[k])
         row[f"peak_T_{tag}"] = float(t[k] * clock)
-        row[f"peak_mean_{tag}"] = float(running_mean(t, star, window).max())
+        mean = trailing_mean(t, star, window)
+        km = int(np.argmax(mean))
+        row[f"peak_mean_{tag}"] = float(mean[km])
+        row[f"peak_mean_T_{tag}"] = float(t[km] * clock)
         arrived = np.flatnonzero(star > wet)
         row[f"arrival_T_{tag}"] = float(t[arrived[0]] * clock) if arrived.size else math.nan
     return row

@@ -25,5 +25,5 @@ class SensorSampler:
     def __call__(self, sim) -> None:
         s = sim.solver
         p = sensor_pressures(Cloud.of_solver(s), s.kernel, s.solids.plate, s.press,
-                             self.sensors, s.flume.dp)
+                             self.sensors)
         self.series.append("probes", {"time": s.t, "pressure": p}, self.UNITS)

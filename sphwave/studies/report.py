@@ -42,12 +42,13 @@ def _flume(outroot: Path) -> list[RunSpec]:
     from sphwave.studies.sweep import sweep_metrics
 
     base = load_scene("cases/solitary_flume_short.toml")
-    return [RunSpec(_at(base, dp), outroot / "flume" / f"ppd{round(0.2 / dp)}",
-                    {"ppd": round(0.2 / dp)}, sweep_metrics) for dp in (0.02, 0.01)]
+    ppds = (10, 20)
+    return [RunSpec(_at(base, base.domain.depth / n), outroot / "flume" / f"ppd{n}", {"ppd": n},
+                    sweep_metrics) for n in ppds]
 
 
-def _at(scene: Scene, dp: float, **sections) -> Scene:
-    return replace(scene, resolution=replace(scene.resolution, dp=dp), **sections)
+def _at(scene: Scene, dp: float) -> Scene:
+    return replace(scene, resolution=replace(scene.resolution, dp=dp))
 
 
 def _flume_table(rows: list[dict]) -> list[str]:
