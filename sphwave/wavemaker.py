@@ -1,25 +1,37 @@
 """Piston wavemakers.
 
 `GoringPiston` (Goring 1978): a piston whose displacement follows the depth-averaged fluid
-velocity under a solitary wave, dX/dt = c eta(X, t) / (h + eta(X, t)). For a profile
-eta = H sech^2(k (c t - x - lambda)) this integrates exactly, with theta = k (c t - X - lambda)
-and dX/dtheta = eta / (k h), to
+velocity under a solitary wave of permanent form, dX/dt = c eta(X, t) / (h + eta(X, t)). With
+xi = c t - X - lambda (the distance from the crest, which leaves the paddle at t = lambda / c)
+this is dX/dxi = eta(xi) / h exactly, so X is the volume of wave that has passed over h:
 
-    X(t) = (H / (k h)) [tanh(k (c t - X - lambda)) + tanh(k lambda)],
+    X(t) = (1/h) int_{-lambda}^{xi} eta dxi',
 
-solved for X by Newton's method at each call; the stroke is (H / (k h)) (1 + tanh(k lambda)),
-2 H / (k h) to 0.05 % at k lambda = 3.8 (the paddle starts at rest), so that the volume it
-displaces, h times its stroke, is the wave's, the integral of eta over x, 2 H / k. The seed's
-Eq. (16) prints this relation garbled (tanh of X(t) itself, k/h in place of k). The theory
-gives k and c:
+solved for X by Newton's method at each call. Every theory's profile is written as
+eta = h sech^2(k xi) R(q) with q = tanh(k xi) and R a polynomial in q^2; since
+dq/dxi = k sech^2(k xi), the integral is G(q) / k with G' = R, and
 
-    "boussinesq" (Goring 1978; the seed's): k = sqrt(3 H / (4 h^3)),   c = sqrt(g (h + H))
-    "rayleigh" (Rayleigh 1876, Serre 1953): k = sqrt(3 H / (4 h^2 (h + H))),
-                                                                      c = sqrt(g (h + H))
-    "kdv" (Korteweg & de Vries 1895):       k = sqrt(3 H / (4 h^3)),   c = sqrt(g h) (1 + H / (2 h))
+    X(t) = (G(q) + G(tanh(k lambda))) / k,   stroke 2 G(1) / k (k lambda -> infinity).
 
-(the three DualSPHysics offers for its piston, after Clamond & Germain 1999's comparison).
-`count` waves leave `spacing` seconds apart: X(t) is the sum of one wave's X(t - i spacing).
+At k lambda = 3.8 (the paddle starts at rest) it travels 99.95 % of that, so that h times the
+stroke is the wave's volume, the integral of eta over x. The seed's Eq. (16) prints this
+relation garbled (tanh of X(t) itself, k/h in place of k). The theories (eps = H / h):
+
+    "boussinesq" (Goring 1978; the seed's): R = eps,  k = sqrt(3 H / (4 h^3)),  c = sqrt(g (h + H))
+    "rayleigh" (Rayleigh 1876, Serre 1953): R = eps,  k = sqrt(3 H / (4 h^2 (h + H))),
+                                                                       c = sqrt(g (h + H))
+    "kdv" (Korteweg & de Vries 1895):       R = eps,  k = sqrt(3 H / (4 h^3)),
+                                                                       c = sqrt(g h) (1 + eps / 2)
+    "grimshaw" (Grimshaw 1971's third order as written by Fenton 1972; analysis/solitary.py):
+        eta / h = eps s^2 - 3/4 eps^2 s^2 q^2 + eps^3 (5/8 s^2 q^2 - 101/80 s^4 q^2),  s = sech,
+        so R = eps - (3/4 eps^2 + 51/80 eps^3) q^2 + 101/80 eps^3 q^4,
+        k h = sqrt(3 eps / 4) (1 - 5/8 eps + 71/128 eps^2),
+        c / sqrt(g h) = 1 + eps / 2 - 3/20 eps^2 + 3/56 eps^3
+
+(the first three are those DualSPHysics offers for its piston, after Clamond & Germain 1999's
+comparison; the fourth carries the volume of a fully nonlinear wave of that height to
+third order). `count` waves leave `spacing` seconds apart: X(t) is the sum of one wave's
+X(t - i spacing).
 """
 
 from __future__ import annotations
@@ -27,7 +39,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-THEORIES = ("boussinesq", "rayleigh", "kdv")
+from sphwave.analysis.solitary import grimshaw_celerity, grimshaw_k
+
+THEORIES = ("boussinesq", "rayleigh", "kdv", "grimshaw")
 
 
 @dataclass(frozen=True)
@@ -50,6 +64,8 @@ class GoringPiston:
         h, big = self.depth, self.height
         if self.theory == "rayleigh":
             return math.sqrt(3.0 * big / (4.0 * h * h * (h + big)))
+        if self.theory == "grimshaw":
+            return grimshaw_k(big, h)
         return math.sqrt(3.0 * big / (4.0 * h**3))
 
     @property
@@ -57,7 +73,25 @@ class GoringPiston:
         g, h, big = self.gravity, self.depth, self.height
         if self.theory == "kdv":
             return math.sqrt(g * h) * (1.0 + 0.5 * big / h)
+        if self.theory == "grimshaw":
+            return grimshaw_celerity(big, h, g)
         return math.sqrt(g * (h + big))
+
+    @property
+    def profile(self) -> tuple[float, ...]:
+        """R's coefficients of q^0, q^2, q^4, ...: eta = h sech^2(k xi) R(tanh(k xi))."""
+        e = self.height / self.depth
+        if self.theory == "grimshaw":
+            return (e, -0.75 * e**2 - 51.0 / 80.0 * e**3, 101.0 / 80.0 * e**3)
+        return (e,)
+
+    def _g(self, q: float) -> float:
+        """G(q) = int_0^q R, the volume that has passed at q = tanh(k xi), times k / h."""
+        return sum(r * q ** (2 * n + 1) / (2 * n + 1) for n, r in enumerate(self.profile))
+
+    def _eta(self, q: float) -> float:
+        return self.depth * (1.0 - q * q) * sum(r * q ** (2 * n)
+                                                for n, r in enumerate(self.profile))
 
     @property
     def lam(self) -> float:
@@ -65,9 +99,9 @@ class GoringPiston:
 
     @property
     def wave_stroke(self) -> float:
-        """A bound of one wave's stroke, 2 H / (k h) (it travels (1 + tanh(k lambda)) / 2 of
-        it, 99.95 % at k lambda = 3.8)."""
-        return 2.0 * self.height / (self.k * self.depth)
+        """A bound of one wave's stroke, 2 G(1) / k (it travels (G(1) + G(tanh(k lambda)))
+        / (2 G(1)) of it, 99.95 % at k lambda = 3.8)."""
+        return 2.0 * self._g(1.0) / self.k
 
     @property
     def stroke(self) -> float:
@@ -96,31 +130,29 @@ class GoringPiston:
                       if t > i * self.period]
 
     def _one_position(self, t: float) -> float:
-        """One wave's X(t) (m), by Newton's method on the implicit relation."""
-        a = self.height / (self.k * self.depth)
+        """One wave's X(t) (m): Newton's method on X - (G(q) + G(tanh(k lambda))) / k = 0,
+        whose derivative in X is 1 + eta / h."""
         k, c, lam = self.k, self.celerity, self.lam
-        x = 0.0 if t <= 0.0 else min(self.wave_stroke,
-                                     max(0.0, c * t - lam) + a * math.tanh(k * lam))
+        start = self._g(math.tanh(k * lam)) / k
+        x = 0.0 if t <= 0.0 else min(self.wave_stroke, max(0.0, c * t - lam) + start)
         for _ in range(50):
-            th = math.tanh(k * (c * t - x - lam))
-            g = x - a * (th + math.tanh(k * lam))
-            dg = 1.0 + a * k * (1.0 - th * th)
-            dx = g / dg
+            q = math.tanh(k * (c * t - x - lam))
+            dx = (x - self._g(q) / k - start) / (1.0 + self._eta(q) / self.depth)
             x -= dx
             if abs(dx) < 1e-15:
                 break
         return x
 
     def _one_surface(self, t: float) -> float:
-        s = 1.0 / math.cosh(self.k * (self.celerity * t - self._one_position(t) - self.lam))
-        return self.height * s * s
+        return self._eta(math.tanh(self.k * (self.celerity * t - self._one_position(t)
+                                             - self.lam)))
 
     def position(self, t: float) -> float:
         """Piston displacement X(t) (m), the sum over the waves."""
         return sum(self._one_position(ti) for ti in self._started(t))
 
     def surface(self, t: float) -> float:
-        """Elevation at the paddle, H sech^2(k (c t - X - lambda)) summed over the waves."""
+        """Elevation at the paddle, eta(c t - X - lambda) summed over the waves."""
         return sum(self._one_surface(ti) for ti in self._started(t))
 
     def velocity(self, t: float) -> float:

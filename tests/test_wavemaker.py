@@ -27,25 +27,57 @@ def test_motion_ends():
 
 
 # Each theory's solitary wave, written here from the references (wavemaker.py's docstring):
-# (k, c) for H, h, g.
+# (k, c, eta(xi)) for H, h, g.
+def _sech2(k, big):
+    return lambda xi: big / np.cosh(k * xi) ** 2
+
+
+def _grimshaw(big, h, g):
+    """Fenton (1972), Eqs. for the third-order wave: eta / h in s = sech(a xi / h) and
+    q = tanh(a xi / h), a and c in eps = H / h."""
+    e = big / h
+    a = (0.75 * e) ** 0.5 * (1 - 5 / 8 * e + 71 / 128 * e**2)
+    c = (g * h) ** 0.5 * (1 + e / 2 - 3 / 20 * e**2 + 3 / 56 * e**3)
+
+    def eta(xi):
+        s, q = 1 / np.cosh(a * xi / h), np.tanh(a * xi / h)
+        return h * (e * s**2 - 0.75 * e**2 * s**2 * q**2
+                    + e**3 * (5 / 8 * s**2 * q**2 - 101 / 80 * s**4 * q**2))
+
+    return a / h, c, eta
+
+
+def _first(k, c, big):
+    return k, c, _sech2(k, big)
+
+
 THEORY = {
-    "boussinesq": lambda H, h, g: ((3 * H / (4 * h**3)) ** 0.5, (g * (h + H)) ** 0.5),
-    "rayleigh": lambda H, h, g: ((3 * H / (4 * h**2 * (h + H))) ** 0.5, (g * (h + H)) ** 0.5),
-    "kdv": lambda H, h, g: ((3 * H / (4 * h**3)) ** 0.5, (g * h) ** 0.5 * (1 + H / (2 * h))),
+    "boussinesq": lambda H, h, g: _first((3 * H / (4 * h**3)) ** 0.5, (g * (h + H)) ** 0.5, H),
+    "rayleigh": lambda H, h, g: _first((3 * H / (4 * h**2 * (h + H))) ** 0.5,
+                                       (g * (h + H)) ** 0.5, H),
+    "kdv": lambda H, h, g: _first((3 * H / (4 * h**3)) ** 0.5,
+                                  (g * h) ** 0.5 * (1 + H / (2 * h)), H),
+    "grimshaw": _grimshaw,
 }
+
+
+def test_every_theory_is_tested():
+    from sphwave.wavemaker import THEORIES
+
+    assert sorted(THEORIES) == sorted(THEORY)
 
 
 @pytest.mark.parametrize("theory", sorted(THEORY))
 @pytest.mark.parametrize("height", [0.024, 0.08])
 def test_paddle_displaces_the_theory_s_wave_volume(theory, height):
-    """h times the stroke against the integral of eta = H sech^2(k x) over x (scipy's quad),
-    within 0.1 %: with k lambda = 3.8 the paddle travels (1 + tanh 3.8) / 2 = 99.95 % of the
-    exact 2 H / (k h)."""
+    """h times the stroke against the integral of that theory's eta over x (scipy's quad),
+    within 0.1 %: with k lambda = 3.8 the paddle travels (G(1) + G(tanh 3.8)) / (2 G(1)),
+    99.95 % of the wave's volume over h."""
     from scipy.integrate import quad
 
     h, g = 0.2, 9.81
-    k, _ = THEORY[theory](height, h, g)
-    volume, _ = quad(lambda x: height / np.cosh(k * x) ** 2, -40 / k, 40 / k)
+    k, _, eta = THEORY[theory](height, h, g)
+    volume, _ = quad(eta, -40 / k, 40 / k)
     p = GoringPiston(height=height, depth=h, theory=theory)
     assert p.position(p.duration + 20.0) * h == pytest.approx(volume, rel=1e-3)
 
@@ -53,23 +85,27 @@ def test_paddle_displaces_the_theory_s_wave_volume(theory, height):
 @pytest.mark.parametrize("theory", sorted(THEORY))
 def test_paddle_follows_the_ode_with_its_theory_s_wave(theory):
     """X(t) against a Runge-Kutta solution of dX/dt = c eta(X, t) / (h + eta(X, t)) with
-    that theory's eta = H sech^2(k (c t - X - lambda)) and c, to 1e-7 of the stroke (the
-    integrator's tolerance)."""
+    that theory's eta(c t - X - lambda) and c, to 1e-7 of the stroke (the integrator's
+    tolerance), and the paddle's velocity and surface against the same eta."""
     from scipy.integrate import solve_ivp
 
     big, h, g = 0.06, 0.2, 9.81
-    k, c = THEORY[theory](big, h, g)
+    k, c, eta = THEORY[theory](big, h, g)
     lam = 3.8 / k
 
     def rate(t, x):
-        eta = big / np.cosh(k * (c * t - x[0] - lam)) ** 2
-        return [c * eta / (h + eta)]
+        e = eta(c * t - x[0] - lam)
+        return [c * e / (h + e)]
 
     p = GoringPiston(height=big, depth=h, theory=theory)
     ts = np.linspace(0.0, p.duration, 9)
     sol = solve_ivp(rate, (0.0, ts[-1]), [0.0], t_eval=ts, rtol=1e-10, atol=1e-12)
     assert [p.position(t) for t in ts] == pytest.approx(sol.y[0], abs=1e-7 * p.stroke)
     assert p.celerity == pytest.approx(c, rel=1e-14) and p.k == pytest.approx(k, rel=1e-14)
+    for t, x in zip(ts, sol.y[0], strict=True):
+        e = eta(c * t - x - lam)
+        assert p.surface(t) == pytest.approx(e, abs=1e-6 * big)
+        assert p.velocity(t) == pytest.approx(c * e / (h + e), abs=1e-6 * c)
 
 
 def test_waves_one_after_another():
@@ -87,7 +123,7 @@ def test_waves_one_after_another():
 def test_scene_refuses_an_unknown_theory_and_overlapping_waves():
     from sphwave.scene import SceneError, scene_from_dict
 
-    with pytest.raises(SceneError, match="wavemaker.theory.*boussinesq.*rayleigh.*kdv"):
+    with pytest.raises(SceneError, match="wavemaker.theory.*boussinesq.*rayleigh.*kdv.*grimshaw"):
         scene_from_dict({"wavemaker": {"theory": "stokes"}})
     with pytest.raises(SceneError, match="wavemaker.spacing = 1.*one wave's paddle motion"):
         scene_from_dict({"wavemaker": {"count": 2, "spacing": 1.0}})

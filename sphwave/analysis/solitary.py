@@ -34,11 +34,16 @@ def grimshaw_celerity(height: float, depth: float, gravity: float = 9.81) -> flo
     return math.sqrt(gravity * depth) * (1.0 + e / 2 - 3.0 / 20 * e**2 + 3.0 / 56 * e**3)
 
 
+def grimshaw_k(height: float, depth: float) -> float:
+    """a / h (1/m): the third-order wave's sech argument per metre."""
+    e = height / depth
+    return math.sqrt(0.75 * e) * (1.0 - 5.0 / 8 * e + 71.0 / 128 * e**2) / depth
+
+
 def grimshaw(xi: np.ndarray, height: float, depth: float) -> np.ndarray:
     """Third-order eta at distance xi from the crest (m)."""
     e = height / depth
-    a = math.sqrt(0.75 * e) * (1.0 - 5.0 / 8 * e + 71.0 / 128 * e**2)
-    arg = a * np.asarray(xi) / depth
+    arg = grimshaw_k(height, depth) * np.asarray(xi)
     s2 = 1.0 / np.cosh(arg) ** 2
     q2 = np.tanh(arg) ** 2
     return depth * (e * s2 - 0.75 * e**2 * s2 * q2
