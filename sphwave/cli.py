@@ -226,6 +226,9 @@ def _report(args: argparse.Namespace) -> int:
             raise SceneError(f"--docs: no docs/ folder at {docs.parent} (sphwave is not run "
                              "from a checkout); copy OUTROOT/validation.md yourself")
         shutil.copyfile(path, docs / "validation.md")
+        figures = path.parent / "figures"
+        if figures.is_dir():  # the report links its figures as figures/NAME.png
+            shutil.copytree(figures, docs / "figures", dirs_exist_ok=True)
         print(f"copied it to {docs / 'validation.md'}")
     return 0
 
@@ -344,7 +347,8 @@ def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
                             "tcp://host:8786")
     report = sub.add_parser(
         "report", help="the validation report: run its parts and write validation.md",
-        description="Run the report's parts (flume, still, dam_break, plate, speed; or those "
+        description="Run the report's parts (flume, ladder, waves, still, dam_break, plate, "
+                    "hard, speed; or those "
                     "named by --only) into OUTROOT, reusing finished runs and resuming "
                     "stopped ones, and write OUTROOT/validation.md from every finished run, "
                     "headed by the commit, the date and the machine.")

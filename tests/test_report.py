@@ -52,7 +52,7 @@ def test_report_flags_runs_from_another_commit(tmp_path):
 
 
 def test_report_refuses_an_unknown_part(tmp_path):
-    with pytest.raises(SceneError, match="unknown part; the parts are flume, still"):
+    with pytest.raises(SceneError, match="unknown part; the parts are flume, ladder, waves, still"):
         report(tmp_path, only=["plates"], progress=False)
 
 
@@ -62,3 +62,23 @@ def test_the_real_parts_resolve_their_scenes(tmp_path, capsys):
     text = (tmp_path / "validation.md").read_text()
     for name in PARTS:
         assert f"--only {name}`" in text
+
+
+def test_a_part_s_figures_are_drawn_from_its_runs_and_linked(tmp_path):
+    """The figure function gets the finished runs; the report links what it drew, and
+    `--docs`-style readers find it under OUTROOT/figures."""
+    import dataclasses
+
+    seen = []
+
+    def figures(specs, rows, folder):
+        seen.append([r["steps"] for r in rows])
+        path = folder / "tank.png"
+        path.write_bytes(b"png")
+        return [(path, "the tank")]
+
+    parts = {"tank": dataclasses.replace(tank_part(), figures=figures)}
+    text = report(tmp_path, progress=False, parts=parts).read_text()
+    assert "![the tank](figures/tank.png)" in text
+    assert (tmp_path / "figures" / "tank.png").read_bytes() == b"png"
+    assert len(seen) == 1 and seen[0][0] > 0

@@ -36,6 +36,8 @@ class Part:
     specs: Callable[[Path], list[RunSpec]]
     table: Callable[[list[dict]], list[str]]
     note: str = ""
+    # (finished specs, their rows, OUTROOT/figures) -> [(png, caption)], drawn from the runs
+    figures: Callable[[list[RunSpec], list[dict], Path], list[tuple[Path, str]]] | None = None
 
 
 def _flume(outroot: Path) -> list[RunSpec]:
@@ -58,6 +60,89 @@ def _flume_table(rows: list[dict]) -> list[str]:
              " / ".join(f"{r.get(f'crest_over_H_x{x}', math.nan):.3f}" for x in (6, 10, 14))
              + " H", f"{r.get('trailing_over_H_x14', math.nan):.3f} H",
              f"{100 * r.get('celerity_error', math.nan):+.2f} %"] for r in rows]
+    return _markdown(head, body)
+
+
+LADDER_PPD = (10, 20, 40)
+LADDER_GAUGES = (2.0, 4.0, 6.0)
+
+
+def _ladder(outroot: Path) -> list[RunSpec]:
+    """The seed's wave (H/h = 0.12) in cases/solitary_flume_short.toml trimmed to 8 m, gauges
+    at 2, 4, 6 m, to 6.7 s (before the end wall's reflection is back at 6 m)."""
+    from sphwave.studies.accuracy import _rung
+
+    base = load_scene("cases/solitary_flume_short.toml", [
+        "domain.length=8.0", f"gauges.x=[{','.join(str(x) for x in LADDER_GAUGES)}]",
+        "time.end=6.7", "output.vtu=false"])
+    return [_rung(base, n, outroot / "ladder")._replace(metrics=_ladder_metrics)
+            for n in LADDER_PPD]
+
+
+def _ladder_metrics(outdir: Path, scene: Scene) -> dict:
+    from sphwave.studies.accuracy import rung_metrics
+    from sphwave.studies.sweep import sweep_metrics
+
+    return {**rung_metrics(outdir, scene), **sweep_metrics(outdir, scene)}  # signed celerity
+
+
+def _ladder_table(rows: list[dict]) -> list[str]:
+    from sphwave.studies.accuracy import richardson_order
+
+    xs = [f"{x:g}" for x in LADDER_GAUGES]
+    head = ["ppd", "particles", "steps", "wall time", "crest at x = 2 / 4 / 6 m",
+            "celerity 2 -> 6 m vs sqrt(g(h+H))", "shape error (sech^2) at 2 / 4 / 6 m"]
+    body = [[r["ppd"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
+             " / ".join(f"{r.get(f'crest_over_H_x{x}', math.nan):.4f}" for x in xs) + " H",
+             f"{100 * r.get('celerity_error', math.nan):+.2f} %",
+             " / ".join(f"{100 * r.get(f'shape_error_x{x}', math.nan):.2f}" for x in xs)
+             + " %"] for r in rows]
+    out = _markdown(head, body)
+    if len(rows) == 3:  # self-convergence of the crest from the three rungs' values
+        cells = []
+        for x in xs:
+            v = [r.get(f"crest_over_H_x{x}", math.nan) for r in rows]
+            p = richardson_order(v, [r["ppd"] for r in rows])
+            limit = v[2] + (v[2] - v[1]) / (2.0**p - 1.0) if math.isfinite(p) else math.nan
+            cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
+        out += ["", "Crest self-convergence (Richardson, from the three rungs): "
+                + "; ".join(cells) + "."]
+    return out
+
+
+WAVE_THEORIES = ("boussinesq", "rayleigh", "kdv", "grimshaw")
+WAVE_HEIGHTS = (0.04, 0.08)  # H/h = 0.2, 0.4 on h = 0.2 m
+WAVE_GAUGES = (1.0, 3.0, 6.0)  # 5, 15 and 30 depths from the piston
+
+
+def _waves(outroot: Path) -> list[RunSpec]:
+    from sphwave.studies.sweep import sweep_metrics
+
+    specs = []
+    for ppd in (10, 20):
+        for theory in WAVE_THEORIES:
+            for big in WAVE_HEIGHTS:
+                scene = load_scene("cases/solitary_theories.toml", [
+                    f"wavemaker.theory={theory}", f"wavemaker.height={big}",
+                    f"resolution.dp={0.2 / ppd:g}"])
+                specs.append(RunSpec(scene, outroot / "waves" / f"{theory}_H{big:g}_ppd{ppd}",
+                                     {"theory": theory, "H_over_h": big / 0.2, "ppd": ppd},
+                                     sweep_metrics))
+    return specs
+
+
+def _waves_table(rows: list[dict]) -> list[str]:
+    xs = [f"{x:g}" for x in WAVE_GAUGES]
+    head = ["theory", "H/h", "ppd", "wall time", "crest at 5 / 15 / 30 h",
+            "change 5 -> 30 h", "trailing wave at 15 h", "celerity 5 -> 30 h vs sqrt(g(h+H'))"]
+    body = []
+    for r in rows:
+        crests = [r.get(f"crest_over_H_x{x}", math.nan) for x in xs]
+        body.append([r["theory"], f"{r['H_over_h']:.1f}", r["ppd"], _wall(r),
+                     " / ".join(f"{c:.3f}" for c in crests) + " H",
+                     f"{100 * (crests[-1] - crests[0]):+.1f} % of H",
+                     f"{100 * r.get(f'trailing_over_H_x{xs[1]}', math.nan):.2f} % of H",
+                     f"{100 * r.get('celerity_error_vs_measured_height', math.nan):+.2f} %"])
     return _markdown(head, body)
 
 
@@ -243,11 +328,82 @@ def _hard_table(rows: list[dict]) -> list[str]:
     return _markdown(head, body)
 
 
+def _flume_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
+    from sphwave.analysis.plots import plot_gauges_vs_theory
+    from sphwave.analysis.validate import gauge_metrics
+
+    spec, row = specs[-1], rows[-1]  # the finest rung
+    path = plot_gauges_vs_theory(spec.outdir, gauge_metrics(spec.outdir),
+                                 folder / f"flume_{row['ppd']}ppd_gauges.png")
+    return [(path, f"gauges at {row['ppd']} particles per depth against theory")]
+
+
+def _ladder_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
+    from sphwave.studies.accuracy import _plot
+
+    errors = [f"{k}_x{x:g}" for k in ("crest_error", "shape_error") for x in LADDER_GAUGES]
+    path = folder / "ladder.png"
+    _plot([{k: r.get(k, math.nan) for k in ("ppd", "wall_s", "particles", *errors)}
+           for r in rows], errors, [], path)
+    return [(path, "crest and shape errors against wall time and particles")] \
+        if path.exists() else []
+
+
+def _waves_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    for ax, e in zip(axes, (0.2, 0.4), strict=True):
+        for r in rows:
+            if abs(r["H_over_h"] - e) < 1e-9:
+                ys = [r.get(f"crest_over_H_x{x:g}", math.nan) for x in WAVE_GAUGES]
+                ax.plot([x / 0.2 for x in WAVE_GAUGES], ys, "o-" if r["ppd"] == 20 else "o:",
+                        color=f"C{WAVE_THEORIES.index(r['theory'])}",
+                        label=f"{r['theory']}, {r['ppd']} ppd")
+        ax.axhline(1.0, color="k", lw=0.5)
+        ax.set(xlabel="distance from the piston (depths)", title=f"H/h = {e}")
+    axes[0].set(ylabel="crest / H")
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    path = folder / "waves.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return [(path, "crest against distance for each theory (dotted: 10 ppd)")]
+
+
+def _plate_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
+    import shutil
+
+    from sphwave.analysis.plots import plot_plate_study
+
+    paths = plot_plate_study(specs[0].outdir.parent, [s.outdir.name for s in specs])
+    out = []
+    for path in paths:
+        shutil.copyfile(path, folder / f"plate_{path.name}")
+        out.append((folder / f"plate_{path.name}", path.stem.replace("_", " ")))
+    return out
+
+
 PARTS = {p.name: p for p in (
     Part("flume", "The seed's solitary wave in the 18 m flume (H/h = 0.12, to 13 s)",
          "about 45 minutes", _flume, _flume_table,
          "Crests are eta = z_surface - h (kernel-sum surface, every 0.01 s) over H; the "
-         "trailing wave is the largest |eta| after the crest has passed."),
+         "trailing wave is the largest |eta| after the crest has passed.", _flume_figures),
+    Part("ladder", "What accuracy costs: the seed's wave at 10, 20 and 40 particles per depth "
+         "(8 m flume, to 6.7 s)", "about 30 minutes", _ladder, _ladder_table,
+         "Reference: theory for the celerity and the sech^2 shape (crest-aligned RMS over "
+         "|t - t_crest| <= 2 / (k c), over H); the crest's own limit comes from the three "
+         "rungs, which does not take the finest as exact.", _ladder_figures),
+    Part("waves", "Wave generation: each wavemaker.theory at H/h = 0.2 and 0.4 (8 m flume)",
+         "about 35 minutes", _waves, _waves_table,
+         "Crests at 5, 15 and 30 depths from the piston over the H the paddle was given; the "
+         "trailing wave is the largest |eta| at 15 depths later than two wave time scales "
+         "after the crest; H' is the mean measured crest. Goal (issue 24): at 20 ppd a crest "
+         "that changes by less than 1 % of H from 5 to 30 depths, a trailing wave below 2 %.",
+         _waves_figures),
     Part("still", "Still water (1 m tank, settled 1 s, then 5 s)", "about 3 minutes",
          _still, _still_table),
     Part("dam_break", "Dam-break impact on the far wall (cases/dam_break.toml, to 0.6 s)",
@@ -258,7 +414,7 @@ PARTS = {p.name: p for p in (
          "about 3 hours", _plate, _plate_table,
          "p* and F*: the wave pressure at gauge II and force, 0.1-s running means, over "
          "rho0 g H and rho0 g H L (analysis/plate.py); the seed does not state its own "
-         "normalisation, so its Table 5 stands beside ours, not against it."),
+         "normalisation, so its Table 5 stands beside ours, not against it.", _plate_figures),
     Part("hard", "Hard cases: stability", "about 10 minutes", _hard, _hard_table,
          "Density range over every sample; the mass change is the largest relative change of "
          "the fluid's mass (particles are never created or removed); the depth behind a "
@@ -310,8 +466,10 @@ def machine() -> str:
     return f"{os.cpu_count()} cores, {model}, {mem:.0f} GiB"
 
 
-def section(part: Part, specs: list[RunSpec], rows: list[dict | None], commit: str) -> list[str]:
-    """The part's heading, table and note; what is missing or from another commit said."""
+def section(part: Part, specs: list[RunSpec], rows: list[dict | None], commit: str,
+            figures: Path | None = None) -> list[str]:
+    """The part's heading, table, note and, once all its runs are done, its figures (drawn
+    into `figures`); what is missing or from another commit said."""
     out = [f"## {part.title}", ""]
     done = [r for r in rows if r is not None]
     if not done:
@@ -320,6 +478,10 @@ def section(part: Part, specs: list[RunSpec], rows: list[dict | None], commit: s
     out += part.table(done)
     if part.note:
         out += ["", part.note]
+    if part.figures is not None and figures is not None and len(done) == len(specs):
+        figures.mkdir(parents=True, exist_ok=True)
+        for path, caption in part.figures(specs, done, figures):
+            out += ["", f"![{caption}](figures/{path.name})"]
     others = sorted({c for s in specs if (c := run_commit(s.outdir)) and c != commit})
     if others or len(done) < len(specs):
         out += ["", f"**Incomplete on this commit:** {len(done)} of {len(specs)} runs done"
@@ -360,7 +522,7 @@ def report(outroot: Path, only: list[str] | None = None, analyse_only: bool = Fa
              "so. Measurements from earlier commits, dated, with the seed's tables and the "
              "hard cases' energy budgets: [validation_history.md](validation_history.md).", ""]
     for name, part in parts.items():
-        lines += section(part, *done[name], commit)
+        lines += section(part, *done[name], commit, outroot / "figures")
     path = outroot / "validation.md"
     path.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return path
