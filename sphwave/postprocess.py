@@ -27,13 +27,20 @@ from sphwave.geometry import Flume
 from sphwave.io.vtu import Snapshot, read_pvd, read_vtu
 from sphwave.kernels import Kernel, make_kernel
 from sphwave.neighbors import CellGrid
-from sphwave.probes import Cloud, field, free_surface, plate_pressures, sensor_pressures
+from sphwave.probes import (
+    Cloud,
+    field,
+    free_surface,
+    plate_pressures,
+    sensor_pressures,
+    volume_surface,
+)
 from sphwave.scene import Scene, SceneError, load_scene
 from sphwave.scheme import Solids
 from sphwave.sensors import place_sensors
 from sphwave.solver import flume_grid
 
-UNITS = {"time": "s", "x": "m", "eta": "m", "points": "m", "pressure": "Pa",
+UNITS = {"time": "s", "x": "m", "eta": "m", "eta_volume": "m", "points": "m", "pressure": "Pa",
          "sensors": "m", "sensor_pressure": "Pa",
          "velocity_x": "m/s", "velocity_z": "m/s", "force_z": "N/m", "pressure_above": "Pa",
          "pressure_below": "Pa"}
@@ -128,7 +135,8 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
                    points: Sequence[tuple[float, float]] = (),
                    plate: bool = False, sensors: Sequence[tuple[float, float]] = (),
                    sensor_size: float = 0.0) -> dict[str, np.ndarray]:
-    """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth;
+    """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth
+    by the kernel sum, eta_volume (n_t, n_x) by the water's volume (probes.py);
     with points ((x, z) pairs) also points (n_p, 2) and the interpolated pressure,
     velocity_x and velocity_z (n_t, n_p); with `plate`, the plate's force_z and the
     pressures above and below it at its middle (n_t,), as the run's /plate records them.
@@ -145,7 +153,8 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     _refuse_inside_solids(fl, xs, pts)
     placed = place_sensors(fl, sensors, sensor_size, key="--sensor") if len(sensors) else []
     n_t, n_p = len(out.entries), len(pts)
-    result = {"time": out.times, "x": xs, "eta": np.empty((n_t, xs.size))}
+    result = {"time": out.times, "x": xs, "eta": np.empty((n_t, xs.size)),
+              "eta_volume": np.empty((n_t, xs.size))}
     if n_p:
         result["points"] = pts
         result |= {key: np.empty((n_t, n_p)) for key in _POINT_COLUMNS}
@@ -160,6 +169,9 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
         cloud = cloud_for(out, snap)
         result["eta"][i] = [free_surface(cloud, kern, out.solids.plate, float(xi),
                                          fl.floor(float(xi))) - fl.depth for xi in xs]
+        piston_x = fl.piston.position(float(out.times[i]))
+        result["eta_volume"][i] = [volume_surface(cloud, fl, float(xi), piston_x) - fl.depth
+                                   for xi in xs]
         if n_p:
             for key, values in (("pressure", snap.pressure), ("velocity_x", snap.vel[:, 0]),
                                 ("velocity_z", snap.vel[:, 1])):
@@ -177,8 +189,9 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
 
 def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]:
     """CSV column names (time, eta_x6, p_x10_z0.1, u_..., w_...) and the (n_t, n) table."""
-    names = ["time", *(f"eta_x{xi:g}" for xi in result["x"])]
-    cols = [result["time"][:, None], result["eta"]]
+    names = ["time", *(f"eta_x{xi:g}" for xi in result["x"]),
+             *(f"eta_volume_x{xi:g}" for xi in result["x"])]
+    cols = [result["time"][:, None], result["eta"], result["eta_volume"]]
     for key, short in _POINT_COLUMNS.items():
         if key in result:
             names += [f"{short}_x{px:g}_z{pz:g}" for px, pz in result["points"]]

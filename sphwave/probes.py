@@ -3,6 +3,11 @@ that the run's callbacks and the post-processing of VTU files share (DESIGN.md, 
 
 - Free surface at x: the highest z where the kernel sum sum_b V_b W(r - r_b) over the fluid
   equals 1/2 (a half-filled kernel); eta = z - h.
+- Free surface by volume at x: the water column's height from the fluid's volume over x,
+  D = sum_b V_b phi(x_b - x) / Phi with a Gaussian phi of width dp and Phi its share inside the
+  fluid's reach (piston face to end wall), plus the solids the column stands on or holds
+  (the bed's mean height, a plate's thickness); eta = z_bed + D - h. No surface threshold:
+  mass conservation alone, which a crest over a stretched column does not bias.
 - Pressure (or any field) at a point: first-order MLS interpolation (the correction of
   physics/filters.py, with Shepard sum f V W / sum V W as its fallback). Shepard alone is
   biased next to a wall, where the kernel is cut: in hydrostatic water it reads rho g times
@@ -21,6 +26,7 @@ list (`Cloud.of_solver`), from a file by sorting the snapshot into the run's gri
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -171,6 +177,43 @@ def free_surface(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, x: float,
         return floor
     return _surface(float(x), floor, top + reach, cloud.pos, cloud.vol, cloud.kind,
                     cloud.cell_start, cloud.grid, kern, plate, 1e-4 * kern.h)
+
+
+def volume_surface(cloud: Cloud, flume, x: float, piston_x: float = 0.0) -> float:
+    """Height z of the free surface above x (m) from the fluid's volume over it (the module
+    docstring): z = (sum_b V_b phi_b + solids) / Phi with phi(s) = exp(-s^2 / (2 dp^2)) /
+    (sqrt(2 pi) dp) on the window [x - 5 dp, x + 5 dp] cut to the fluid's reach
+    [piston_x, length], Phi = int phi over that window, and each particle spread over its
+    lattice cell: phi_b = (1/dp) int phi over [x_b - dp/2, x_b + dp/2] within the window, so
+    that a lattice's cells tile it exactly, up to a wall. The solids: a plate's thickness
+    times int phi over its extent, the bed's height by the midpoint rule on 0.05 dp (exact
+    for a flat bed). The Gaussian's smoothing lowers a crest of curvature -2 k^2 H by about
+    (k dp)^2 of H (0.1 % for the seed's wave at 10 ppd)."""
+    from scipy.special import erf
+
+    sigma = flume.dp
+    half = 0.5 * flume.dp
+    lo, hi = max(x - 5.0 * sigma, piston_x), min(x + 5.0 * sigma, flume.length)
+    if hi <= lo:
+        return float("nan")
+    span = math.sqrt(0.5) / sigma
+
+    def mass(a, b):  # int phi over [a, b] (offsets from x), cut to the window
+        a, b = np.clip(a, lo - x, hi - x), np.clip(b, lo - x, hi - x)
+        return 0.5 * (erf(b * span) - erf(a * span))
+
+    sel = (cloud.kind == FLUID) & (np.abs(cloud.pos[:, 0] - x) < 5.0 * sigma + half)
+    d = cloud.pos[sel, 0] - x
+    column = float((cloud.vol[sel] * mass(d - half, d + half)).sum()) / flume.dp
+    n = max(1, round((hi - lo) / (0.05 * sigma)))
+    s = lo + (np.arange(n) + 0.5) * (hi - lo) / n
+    weights = np.exp(-0.5 * ((s - x) / sigma) ** 2) / (sigma * math.sqrt(2.0 * math.pi))
+    column += float((flume.bed.height(s) * weights).sum()) * (hi - lo) / n
+    if flume.plate is not None:
+        x0, x1 = flume.plate.extent()
+        bottom, top = flume.plate.faces
+        column += (top - max(bottom, 0.0)) * float(mass(x0 - x, x1 - x))
+    return column / float(mass(lo - x, hi - x))
 
 
 def field(cloud: Cloud, kern: Kernel, plate: ThinPlate | None, values: np.ndarray, x,

@@ -36,9 +36,12 @@ def test_gauges_from_files_match_the_in_run_gauges(outdir):
     g = extract_gauges(outdir, GAUGES, points=[(0.5, 0.1)])
     with h5py.File(outdir / "timeseries.h5") as f:
         t_run, eta_run = f["gauges/time"][:], f["gauges/eta"][:]
+        by_volume = f["gauges/eta_volume"][:]
     rows = [np.flatnonzero(np.abs(t_run - t) < 1e-9) for t in g["time"]]
     assert len(g["time"]) == 7 and all(r.size == 1 for r in rows)
     assert g["eta"] == pytest.approx(eta_run[np.concatenate(rows)], abs=1e-9)
+    assert g["eta_volume"] == pytest.approx(by_volume[np.concatenate(rows)], abs=1e-9)
+    assert np.abs(by_volume[1:]).max() > 1e-4  # the wave has moved the water
     assert g["pressure"].shape == g["velocity_x"].shape == g["velocity_z"].shape == (7, 1)
     assert np.isfinite(g["pressure"]).all()
 
@@ -109,9 +112,11 @@ def test_gauge_files(outdir, tmp_path):
     g = extract_gauges(outdir, [0.5, 1.0], points=[(0.5, 0.1), (1.4, 0.15)])
     with open(write_gauges(g, tmp_path / "g.csv"), newline="") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0][:4] == ["time", "eta_x0.5", "eta_x1", "p_x0.5_z0.1"]
-    assert len(rows) == 8 and len(rows[0]) == 3 + 3 * 2
+    assert rows[0][:6] == ["time", "eta_x0.5", "eta_x1", "eta_volume_x0.5", "eta_volume_x1",
+                          "p_x0.5_z0.1"]
+    assert len(rows) == 8 and len(rows[0]) == 1 + 2 * 2 + 3 * 2
     assert np.array(rows[1:], float)[:, 1:3] == pytest.approx(g["eta"], abs=1e-12)
+    assert np.array(rows[1:], float)[:, 3:5] == pytest.approx(g["eta_volume"], abs=1e-12)
     with h5py.File(write_gauges(g, tmp_path / "g.h5")) as f:
         assert f["eta"].shape == (7, 2) and f["pressure"].attrs["units"] == "Pa"
         assert f["time"].attrs["units"] == "s"
@@ -139,11 +144,13 @@ def test_render_movie(outdir, tmp_path):
 def test_cli(outdir, tmp_path, capsys):
     assert main(["gauges", str(outdir), "--x", "0.5", "1.0", "-o", str(tmp_path / "g.csv")]) == 0
     assert "7 snapshots" in capsys.readouterr().out
-    assert (tmp_path / "g.csv").read_text().startswith("time,eta_x0.5,eta_x1\n")
+    assert (tmp_path / "g.csv").read_text().startswith(
+        "time,eta_x0.5,eta_x1,eta_volume_x0.5,eta_volume_x1\n")
     assert main(["gauges", str(outdir), "--x", "0.5", "--plate", "-o",
                  str(tmp_path / "p.csv")]) == 0
     header = (tmp_path / "p.csv").read_text().splitlines()[0]
-    assert header == "time,eta_x0.5,plate_force_z,plate_pressure_above,plate_pressure_below"
+    assert header == ("time,eta_x0.5,eta_volume_x0.5,plate_force_z,plate_pressure_above,"
+                      "plate_pressure_below")
     assert main(["render", str(outdir), "--time", "0.1", "--field", "density",
                  "-o", str(tmp_path / "r.png")]) == 0
     rgb = iio.imread(tmp_path / "r.png")[..., :3].reshape(-1, 3)

@@ -20,11 +20,13 @@ from sphwave.scene import SceneError, load_scene
 
 
 def gauge_metrics(outdir: str | Path) -> dict:
-    """Crest height and time at each gauge, celerity between the first and last gauge, and
-    shape errors against the first-order and Grimshaw waves (crest aligned, window
-    |t - t_crest| <= 2 / (k c), where the wave is above 7 % of H)."""
+    """Crest height and time at each gauge (and the crest read by the water's volume, where
+    the run recorded it), celerity between the first and last gauge, and shape errors
+    against the first-order and Grimshaw waves (crest aligned, window |t - t_crest| <=
+    2 / (k c), where the wave is above 7 % of H)."""
     outdir = Path(outdir)
     scene, x, t, eta = _gauge_records(outdir)
+    by_volume = _volume_records(outdir)
     depth = scene.domain.depth
     height = scene.wavemaker.height
     g = scene.fluid.gravity
@@ -44,6 +46,9 @@ def gauge_metrics(outdir: str | Path) -> dict:
                 grimshaw_celerity(height, depth, g), window),
             "trailing_height": trailing_height(t, eta[:, j], 2.0 * window),
         })
+        if by_volume is not None:  # the same crest read from the water's volume (probes.py)
+            gauges[-1]["crest_height_volume"] = crest(t, by_volume[:, j]).height
+            gauges[-1]["crest_height_volume_over_H"] = gauges[-1]["crest_height_volume"] / height
     times = np.array([gi["crest_time"] for gi in gauges])
     ok = np.array([float(v) not in not_reached for v in x]) & np.isfinite(times)
     c_meas = celerity(x[ok], times[ok]) if ok.sum() > 1 else float("nan")
@@ -60,6 +65,12 @@ def gauge_metrics(outdir: str | Path) -> dict:
     metrics["celerity_first_to_last_error"] = metrics["celerity_first_to_last"] / c1 - 1.0
     metrics["not_reached"] = not_reached
     return metrics
+
+
+def _volume_records(outdir: Path) -> np.ndarray | None:
+    """/gauges/eta_volume, or None for a run written before it was recorded."""
+    with h5py.File(outdir / "timeseries.h5", "r") as f:
+        return f["gauges/eta_volume"][:] if "gauges/eta_volume" in f else None
 
 
 def _gauge_records(outdir: Path):

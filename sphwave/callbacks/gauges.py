@@ -6,11 +6,12 @@ import numpy as np
 
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.particles import FLUID
-from sphwave.probes import Cloud, free_surface
+from sphwave.probes import Cloud, free_surface, volume_surface
 
 
 class GaugeSampler:
-    """Free-surface elevation eta = z_surface - h at each gauge x -> /gauges/{time,eta}."""
+    """Free-surface elevation eta = z_surface - h at each gauge x, by the kernel sum and by
+    the water's volume (probes.py) -> /gauges/{time, eta, eta_volume}."""
 
     def __init__(self, x: tuple[float, ...], series: TimeSeriesFile, schedule) -> None:
         self.x = tuple(x)
@@ -22,8 +23,10 @@ class GaugeSampler:
         s = sim.solver
         cloud, plate, fl = Cloud.of_solver(s), s.solids.plate, s.flume
         eta = [free_surface(cloud, s.kernel, plate, x, fl.floor(x)) - fl.depth for x in self.x]
-        self.series.append("gauges", {"time": s.t, "eta": np.array(eta)},
-                           {"time": "s", "eta": "m"})
+        by_volume = [volume_surface(cloud, fl, x, s.piston_x()) - fl.depth for x in self.x]
+        self.series.append("gauges", {"time": s.t, "eta": np.array(eta),
+                                      "eta_volume": np.array(by_volume)},
+                           {"time": "s", "eta": "m", "eta_volume": "m"})
 
 
 class RunupProbe:

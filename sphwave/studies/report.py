@@ -55,12 +55,17 @@ def _at(scene: Scene, dp: float) -> Scene:
 
 def _flume_table(rows: list[dict]) -> list[str]:
     head = ["ppd", "particles", "steps", "wall time", "crest at x = 6 / 10 / 14 m",
-            "trailing wave at 14 m", "celerity 6 -> 14 m vs sqrt(g(h+H))"]
+            "by volume", "trailing wave at 14 m", "celerity 6 -> 14 m vs sqrt(g(h+H))"]
     body = [[r["ppd"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
-             " / ".join(f"{r.get(f'crest_over_H_x{x}', math.nan):.3f}" for x in (6, 10, 14))
-             + " H", f"{r.get('trailing_over_H_x14', math.nan):.3f} H",
+             _crests(r, "crest_over_H_x", (6, 10, 14)),
+             _crests(r, "crest_volume_over_H_x", (6, 10, 14)),
+             f"{r.get('trailing_over_H_x14', math.nan):.3f} H",
              f"{100 * r.get('celerity_error', math.nan):+.2f} %"] for r in rows]
     return _markdown(head, body)
+
+
+def _crests(row: dict, key: str, xs, digits: int = 3) -> str:
+    return " / ".join(f"{row.get(f'{key}{x:g}', math.nan):.{digits}f}" for x in xs) + " H"
 
 
 LADDER_PPD = (10, 20, 40)
@@ -90,23 +95,27 @@ def _ladder_table(rows: list[dict]) -> list[str]:
     from sphwave.studies.accuracy import richardson_order
 
     xs = [f"{x:g}" for x in LADDER_GAUGES]
-    head = ["ppd", "particles", "steps", "wall time", "crest at x = 2 / 4 / 6 m",
+    head = ["ppd", "particles", "steps", "wall time", "crest at x = 2 / 4 / 6 m", "by volume",
             "celerity 2 -> 6 m vs sqrt(g(h+H))", "shape error (sech^2) at 2 / 4 / 6 m"]
     body = [[r["ppd"], f"{r['particles']:,}", f"{r['steps']:,}", _wall(r),
-             " / ".join(f"{r.get(f'crest_over_H_x{x}', math.nan):.4f}" for x in xs) + " H",
+             _crests(r, "crest_over_H_x", LADDER_GAUGES, 4),
+             _crests(r, "crest_volume_over_H_x", LADDER_GAUGES, 4),
              f"{100 * r.get('celerity_error', math.nan):+.2f} %",
              " / ".join(f"{100 * r.get(f'shape_error_x{x}', math.nan):.2f}" for x in xs)
              + " %"] for r in rows]
     out = _markdown(head, body)
     if len(rows) == 3:  # self-convergence of the crest from the three rungs' values
-        cells = []
-        for x in xs:
-            v = [r.get(f"crest_over_H_x{x}", math.nan) for r in rows]
-            p = richardson_order(v, [r["ppd"] for r in rows])
-            limit = v[2] + (v[2] - v[1]) / (2.0**p - 1.0) if math.isfinite(p) else math.nan
-            cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
-        out += ["", "Crest self-convergence (Richardson, from the three rungs): "
-                + "; ".join(cells) + "."]
+        for key, label in (("crest_over_H_x", "kernel sum"), ("crest_volume_over_H_x",
+                                                               "volume")):
+            cells = []
+            for x in xs:
+                v = [r.get(f"{key}{x}", math.nan) for r in rows]
+                p = richardson_order(v, [r["ppd"] for r in rows])
+                limit = v[2] + (v[2] - v[1]) / (2.0**p - 1.0) if math.isfinite(p) else math.nan
+                cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
+            out += ["", f"Crest self-convergence by the {label} (Richardson, from the three "
+                    "rungs; a negative order: the differences grow; nan: they change sign): "
+                    + "; ".join(cells) + "."]
     return out
 
 
@@ -134,13 +143,15 @@ def _waves(outroot: Path) -> list[RunSpec]:
 def _waves_table(rows: list[dict]) -> list[str]:
     xs = [f"{x:g}" for x in WAVE_GAUGES]
     head = ["theory", "H/h", "ppd", "wall time", "crest at 5 / 15 / 30 h",
-            "change 5 -> 30 h", "trailing wave at 15 h", "celerity 5 -> 30 h vs sqrt(g(h+H'))"]
+            "change 5 -> 30 h", "by volume", "trailing wave at 15 h",
+            "celerity 5 -> 30 h vs sqrt(g(h+H'))"]
     body = []
     for r in rows:
         crests = [r.get(f"crest_over_H_x{x}", math.nan) for x in xs]
         body.append([r["theory"], f"{r['H_over_h']:.1f}", r["ppd"], _wall(r),
                      " / ".join(f"{c:.3f}" for c in crests) + " H",
                      f"{100 * (crests[-1] - crests[0]):+.1f} % of H",
+                     _crests(r, "crest_volume_over_H_x", WAVE_GAUGES),
                      f"{100 * r.get(f'trailing_over_H_x{xs[1]}', math.nan):.2f} % of H",
                      f"{100 * r.get('celerity_error_vs_measured_height', math.nan):+.2f} %"])
     return _markdown(head, body)

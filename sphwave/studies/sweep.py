@@ -86,6 +86,8 @@ def sweep_metrics(outdir: Path, scene: Scene) -> dict:
             row[f"crest_over_H_x{g['x']:g}"] = g["crest_height_over_H"]
             row[f"crest_time_x{g['x']:g}"] = g["crest_time"]
             row[f"trailing_over_H_x{g['x']:g}"] = g["trailing_height"] / big
+            if "crest_height_volume" in g:
+                row[f"crest_volume_over_H_x{g['x']:g}"] = g["crest_height_volume"] / big
         row["celerity"] = m.get("celerity_first_to_last")
         row["celerity_error"] = m.get("celerity_first_to_last_error")
         # against sqrt(g (h + H')) for the height H' the gauges measured (their mean crest)
