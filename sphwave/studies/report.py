@@ -111,7 +111,8 @@ def _ladder_table(rows: list[dict]) -> list[str]:
             for x in xs:
                 v = [r.get(f"{key}{x}", math.nan) for r in rows]
                 p = richardson_order(v, [r["ppd"] for r in rows])
-                limit = v[2] + (v[2] - v[1]) / (2.0**p - 1.0) if math.isfinite(p) else math.nan
+                limit = (v[2] + (v[2] - v[1]) / (2.0**p - 1.0)  # only while converging
+                         if math.isfinite(p) and p > 0 else math.nan)
                 cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
             out += ["", f"Crest self-convergence by the {label} (Richardson, from the three "
                     "rungs; a negative order: the differences grow; nan: they change sign): "
