@@ -31,6 +31,7 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+from scipy.special import erf
 
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import (
@@ -189,8 +190,6 @@ def volume_surface(cloud: Cloud, flume, x: float, piston_x: float = 0.0) -> floa
     times int phi over its extent, the bed's height by the midpoint rule on 0.05 dp (exact
     for a flat bed). The Gaussian's smoothing lowers a crest of curvature -2 k^2 H by about
     (k dp)^2 of H (0.1 % for the seed's wave at 10 ppd)."""
-    from scipy.special import erf
-
     sigma = flume.dp
     half = 0.5 * flume.dp
     lo, hi = max(x - 5.0 * sigma, piston_x), min(x + 5.0 * sigma, flume.length)
