@@ -3,7 +3,8 @@
 `OUTDIR/checkpoint.h5` holds the solver's state as it stands between two steps (every
 particle array in its present order, the rates of the last evaluation, the cell and pair
 lists and the positions at the last sort, so that the next steps sum in the same order), the
-time, step and dt, every event's schedule and accumulated state (`checkpoint_state()` and
+time, step and dt, the seconds of stepping so far (so that a resumed run's wall time counts
+its earlier segments), every event's schedule and accumulated state (`checkpoint_state()` and
 `restore_checkpoint()` on the events that have one), the time series so far, and the
 resolved scene. A run resumed from it (`sphwave run --resume OUTDIR`) is bit for bit the
 uninterrupted run.
@@ -51,6 +52,7 @@ def save(sim, path: Path, scene_text: str) -> None:
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         f.attrs.update({"format": FORMAT, "t": s.t, "steps": s.steps, "dt": s.dt,
                         "sorts": s.sorts, "scene": scene_text, "saved": time.time(),
+                        "wall_time_s": sim.elapsed(),
                         "held_at": np.nan if s.piston.held_at is None else s.piston.held_at})
         for name, value in vars(s.particles).items():
             f[f"particles/{name}"] = value
@@ -83,6 +85,7 @@ def restore(sim, path: Path) -> None:
         s.pairs = PairList(f["pairs/start"][()], f["pairs/nbr"][()])
         s.t, s.steps, s.dt = float(f.attrs["t"]), int(f.attrs["steps"]), float(f.attrs["dt"])
         s.sorts = int(f.attrs["sorts"])
+        sim.wall_time_before = float(f.attrs.get("wall_time_s", 0.0))  # older files: none
         held = float(f.attrs["held_at"])
         s.piston.held_at = None if np.isnan(held) else held
         rows = {}

@@ -40,7 +40,10 @@ def _run(args: argparse.Namespace) -> int:
               f"and checkpoint written; go on with: sphwave run --resume {outdir}",
               file=sys.stderr)
         return 128 + sim.stop_signal
-    print(f"sphwave: done: t = {sim.t:.4g} s in {sim.steps} steps, {sim.wall_time:.1f} s wall, "
+    before = (f" ({sim.elapsed():.1f} s with the run before its resume)"
+              if sim.wall_time_before else "")
+    print(f"sphwave: done: t = {sim.t:.4g} s in {sim.steps} steps, {sim.wall_time:.1f} s wall"
+          f"{before}, "
           f"{sim.particle_steps_per_second / 1e6:.2f} M particle-steps/s "
           f"({sim.solver.sorts} sorts)", file=sys.stderr)
     return 0

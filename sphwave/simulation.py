@@ -32,7 +32,9 @@ class Simulation:
         self.max_steps = max_steps
         self.writers: dict[str, Scheduled] = {}
         self.callbacks: dict[str, Scheduled] = {}
-        self.wall_time = 0.0
+        self.wall_time = 0.0  # s of stepping in this process
+        self.wall_time_before = 0.0  # s of stepping before the checkpoint it resumed from
+        self._running_since: float | None = None
         self.stop_signal: int | None = None  # set (by a signal handler) to stop cleanly
         self._first_step = 0  # the step this process started from (a resumed run's)
 
@@ -76,7 +78,7 @@ class Simulation:
         so they do not fire again."""
         import time
 
-        start = time.perf_counter()
+        start = self._running_since = time.perf_counter()
         self._first_step = self.steps
         try:
             if not resumed:
@@ -88,10 +90,19 @@ class Simulation:
                 self.writers["checkpoint"](self)
         finally:
             self.wall_time += time.perf_counter() - start
+            self._running_since = None
             for event in self._events():
                 close = getattr(event, "close", None)
                 if close is not None:
                     close(self)
+
+    def elapsed(self) -> float:
+        """Seconds of stepping this run has taken so far, its segments before a resume
+        included (what a checkpoint records, and what an uninterrupted run would have taken)."""
+        import time
+
+        running = 0.0 if self._running_since is None else time.perf_counter() - self._running_since
+        return self.wall_time_before + self.wall_time + running
 
     @property
     def particle_steps_per_second(self) -> float:

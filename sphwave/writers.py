@@ -56,6 +56,6 @@ class TimeSeriesWriter:
 
     def close(self, sim) -> None:
         self.series.attrs["steps"] = sim.steps
-        self.series.attrs["wall_time_s"] = sim.wall_time
+        self.series.attrs["wall_time_s"] = sim.elapsed()
         self.series.attrs["particles"] = sim.solver.particles.n
         self.series.flush()

@@ -119,6 +119,25 @@ def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterru
     assert "resumed at t =" in again.stderr
 
 
+def test_a_resumed_runs_wall_time_counts_the_stepping_before_its_resume(tmp_path):
+    """The checkpoint records the seconds of stepping so far; a resumed run adds its own, so
+    its wall time (timeseries.h5, the done message, a sweep's row) is the whole run's, not
+    the last segment's: 100+ steps before the stop, 37 after it."""
+    proc = start(tmp_path)
+    wait_for_checkpoint(proc, tmp_path, 100)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=120)
+    with h5py.File(tmp_path / "checkpoint.h5", "r") as f:
+        before, stopped = float(f.attrs["wall_time_s"]), int(f.attrs["steps"])
+    stopwatch = time.perf_counter()
+    resumed = sphwave("run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37))
+    stopwatch = time.perf_counter() - stopwatch
+    with h5py.File(tmp_path / "timeseries.h5", "r") as f:
+        total = float(f.attrs["wall_time_s"])
+    assert 0.0 < before < total < before + stopwatch
+    assert "with the run before its resume" in resumed.stderr
+
+
 def test_resume_refuses_a_folder_without_a_checkpoint_and_a_case_beside_it(tmp_path, capsys):
     assert main(["run", "--resume", str(tmp_path)]) == 2
     assert "no checkpoint.h5 there" in capsys.readouterr().err

@@ -113,7 +113,7 @@ def _run_logged(spec: RunSpec, log) -> dict:
         raise StudyInterrupted(sim.stop_signal)
     row = {**spec.values, "status": status, "message": message,
            "particles": sim.solver.particles.n, "steps": sim.steps, "t_end": sim.t,
-           "wall_s": time.perf_counter() - start}
+           "wall_s": sim.wall_time_before + time.perf_counter() - start}
     if spec.metrics is not None:
         try:
             row.update(spec.metrics(spec.outdir, spec.scene))
