@@ -82,3 +82,44 @@ def test_a_part_s_figures_are_drawn_from_its_runs_and_linked(tmp_path):
     assert "![the tank](figures/tank.png)" in text
     assert (tmp_path / "figures" / "tank.png").read_bytes() == b"png"
     assert len(seen) == 1 and seen[0][0] > 0
+
+
+def test_the_plate_table_says_where_we_agree_with_the_seed_and_where_we_differ():
+    """Rows equal to the seed's Table 2 and 5 agree to 0 % at every gauge and run the same
+    way; raise gauge II at C above B and the bullets say ours rises where the seed's falls."""
+    from sphwave.analysis.plate import read_seed_table
+    from sphwave.studies.report import _plate_table
+
+    seed = read_seed_table()
+    rows = [{"position": p, "wall_s": 1.0, **seed[p]} for p in "ABCD"]
+    text = "\n".join(_plate_table(rows))
+    assert text.count("+0 / +0 / +0 %") == 4
+    assert "the seed's agree within 0 % at A, B, C." in text  # no remark on D: ours equal
+    assert "ours falls (0.1125, 0.1067, 0.0699), the seed's falls" in text
+    rows[1]["max_H_over_h_gauge_II"], rows[2]["max_H_over_h_gauge_II"] = 0.13, 0.15
+    rows[3]["max_H_over_h_gauge_I"] = 0.122  # the incident wave, where the seed has 0.0932
+    text = "\n".join(_plate_table(rows))
+    assert "ours rises (0.1125, 0.1300, 0.1500), the seed's falls" in text
+    assert "its 0.0932 at D (ours +31 %) cannot be the incident wave" in text
+
+
+def test_the_ladder_gives_a_limit_only_for_a_positive_order():
+    """Crests converging at second order give Richardson's limit; differences that grow, or
+    change sign, give none."""
+    from sphwave.studies.report import _ladder_table
+
+    def rows(crests):
+        return [{"ppd": n, "particles": 1, "steps": 1, "wall_s": 1.0,
+                 **{f"crest_over_H_x{x}": c for x in ("2", "4", "6")},
+                 **{f"crest_volume_over_H_x{x}": 1.0 + d for x, d in
+                    (("2", 0.01 * (-1) ** i), ("4", 0.02 * i), ("6", 0.0))}}
+                for i, (n, c) in enumerate(zip((10, 20, 40), crests, strict=True))]
+
+    text = "\n".join(_ladder_table(rows([1.04, 1.01, 1.0025])))  # errors 0.04, 0.01, 0.0025
+    assert "by the kernel sum (Richardson, from the three rungs): x = 2 m: order 2.00, " \
+           "limit 1.0000 H" in text
+    assert "x = 2 m: the differences change sign or vanish; x = 4 m: order 0.00, the " \
+           "differences do not shrink; x = 6 m: the differences change sign or vanish" in text
+    text = "\n".join(_ladder_table(rows([1.0, 1.01, 1.05])))
+    assert "x = 2 m: order -2.00, the differences do not shrink" in text and "limit" not in \
+        text.split("by the kernel sum")[1].split("\n")[0]

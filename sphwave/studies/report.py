@@ -111,12 +111,15 @@ def _ladder_table(rows: list[dict]) -> list[str]:
             for x in xs:
                 v = [r.get(f"{key}{x}", math.nan) for r in rows]
                 p = richardson_order(v, [r["ppd"] for r in rows])
-                limit = (v[2] + (v[2] - v[1]) / (2.0**p - 1.0)  # only while converging
-                         if math.isfinite(p) and p > 0 else math.nan)
-                cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
+                if math.isfinite(p) and p > 0:  # a limit only while converging
+                    limit = v[2] + (v[2] - v[1]) / (2.0**p - 1.0)
+                    cells.append(f"x = {x} m: order {p:.2f}, limit {limit:.4f} H")
+                elif math.isfinite(p):
+                    cells.append(f"x = {x} m: order {p:.2f}, the differences do not shrink")
+                else:
+                    cells.append(f"x = {x} m: the differences change sign or vanish")
             out += ["", f"Crest self-convergence by the {label} (Richardson, from the three "
-                    "rungs; a negative order: the differences grow; nan: they change sign): "
-                    + "; ".join(cells) + "."]
+                    "rungs): " + "; ".join(cells) + "."]
     return out
 
 
@@ -253,20 +256,95 @@ def _plate_table(rows: list[dict]) -> list[str]:
 
     seed = read_seed_table()
     head = ["position", "wall time", "max H/h at gauge I / II / III (ours)", "seed's Table 2",
+            "ours / seed's - 1 at I / II / III",
             "p* (ours)", "F* (ours)", "seed's Table 5 p*, F*"]
     body = []
     for r in rows:
         s = seed.get(r["position"], {})
         ours = " / ".join(f"{r.get(f'max_H_over_h_gauge_{g}', math.nan):.4f}"
-                          for g in ("I", "II", "III"))
+                          for g in PLATE_GAUGES)
         theirs = " / ".join(f"{s.get(f'max_H_over_h_gauge_{g}', math.nan):.4f}"
-                            for g in ("I", "II", "III"))
-        body.append([r["position"], _wall(r), ours, theirs,
+                            for g in PLATE_GAUGES)
+        diff = " / ".join(_percent(_rel(r, s, f"max_H_over_h_gauge_{g}"))
+                          for g in PLATE_GAUGES)
+        body.append([r["position"], _wall(r), ours, theirs, diff + " %",
                      f"{r.get('max_nondim_pressure', math.nan):.2f}",
                      f"{r.get('max_nondim_force', math.nan):.2f}",
                      f"{s.get('max_nondim_pressure', math.nan):.3g}, "
                      f"{s.get('max_nondim_force', math.nan):.3g}"])
-    return _markdown(head, body)
+    return _markdown(head, body) + ["", "Where we agree and differ:", *_plate_agreement(rows, seed)]
+
+
+PLATE_GAUGES = ("I", "II", "III")
+
+
+def _rel(row: dict, seed: dict, key: str) -> float:
+    """ours / seed - 1 (nan where either is missing)."""
+    return row.get(key, math.nan) / seed.get(key, math.nan) - 1.0
+
+
+def _percent(fraction: float) -> str:
+    """A signed whole percentage ("+0", never "-0")."""
+    return f"{round(100 * fraction):+d}" if math.isfinite(fraction) else "nan"
+
+
+def _trend(values: list[float]) -> str:
+    """How a sequence runs from its first to its last value."""
+    steps = [b - a for a, b in zip(values[:-1], values[1:], strict=True)]
+    if all(d > 0 for d in steps):
+        return "rises"
+    if all(d < 0 for d in steps):
+        return "falls"
+    return "is not monotone"
+
+
+def _plate_agreement(rows: list[dict], seed: dict) -> list[str]:
+    """Bullets comparing the rows (positions in order) with the seed's Tables 2 and 5."""
+    by = {r["position"]: r for r in rows}
+    have = [p for p in "ABCD" if p in by and p in seed]
+
+    def series(table: dict, key: str, positions: list[str]) -> list[float]:
+        return [table[p].get(key, math.nan) for p in positions]
+
+    def listed(values: list[float], digits: int = 4) -> str:
+        return ", ".join(f"{v:.{digits}f}" for v in values)
+
+    out = []
+    key = "max_H_over_h_gauge_I"
+    upstream = [p for p in have if p != "D"]
+    if upstream:
+        worst = max(abs(_rel(by[p], seed[p], key)) for p in upstream)
+        out.append(f"- Gauge I (2 m before the plate, the incident wave): ours "
+                   f"{listed(series(by, key, have))} at {', '.join(have)}; the seed's agree "
+                   f"within {100 * worst:.0f} % at {', '.join(upstream)}"
+                   + (f", and its {seed['D'][key]:.4f} at D (ours "
+                      f"{_percent(_rel(by['D'], seed['D'], key))} %) cannot be the incident "
+                      "wave, whose crest passes gauge I before anything the plate reflects "
+                      "gets back to it" if "D" in have and _rel(by["D"], seed["D"], key) > 0.1
+                      else "") + ".")
+    key, bcd = "max_H_over_h_gauge_II", [p for p in "ABC" if p in have]
+    if len(bcd) >= 2:
+        ours, theirs = series(by, key, bcd), series(seed, key, bcd)
+        out.append(f"- Gauge II (over the plate), {'-'.join(bcd)}: ours {_trend(ours)} "
+                   f"({listed(ours)}), the seed's {_trend(theirs)} ({listed(theirs)}). A wave "
+                   "running onto the shallower water over the plate shoals: Green's law "
+                   "(d/d')^(1/4) gives 1.19 H over a long plate at B and 1.41 H at C. At D "
+                   "the plate is in the surface and the gauge reads water thrown over it, "
+                   "not a wave height.")
+    key = "max_H_over_h_gauge_III"
+    if have:
+        cells = [f"{p} {by[p][key]:.4f} against {seed[p][key]:.4f} "
+                 f"({_percent(_rel(by[p], seed[p], key))} %)" for p in have]
+        out.append(f"- Gauge III (2 m past the plate): {'; '.join(cells)}; ours "
+                   f"{_trend(series(by, key, have))} from {have[0]} to {have[-1]}, the seed's "
+                   f"{_trend(series(seed, key, have))}.")
+    if len(have) >= 2:
+        trends = [f"{name}: ours {_trend(series(by, k, have))}, the seed's "
+                  f"{_trend(series(seed, k, have))}"
+                  for name, k in (("p*", "max_nondim_pressure"), ("F*", "max_nondim_force"))]
+        out.append(f"- Pressure and force from {have[0]} to {have[-1]}: {'; '.join(trends)}. "
+                   "At D both of ours are the water thrown onto the plate.")
+    return out
 
 
 def _speed(outroot: Path) -> list[RunSpec]:
