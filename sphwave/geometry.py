@@ -21,6 +21,7 @@ from sphwave.boundaries import EndWall, FlatBed, Piston, Plate, SlopingBed
 from sphwave.boundaries.polyline import nearest_points
 from sphwave.particles import FLUID, GHOST_RAISE, GHOST_RESET, NO_GHOST, Particles
 from sphwave.physics.eos import TaitEOS
+from sphwave.scene import SceneError
 
 
 @dataclass(frozen=True)
@@ -57,11 +58,23 @@ class Lattice:
         x, z = np.meshgrid(xs, zs, indexing="ij")
         return self.points(x.ravel(), z.ravel(), kind, clip)
 
+    def _suction_message(self, p_min: float) -> str:
+        """Why the Tait EOS has no density for a solid particle's hydrostatic suction."""
+        e = self.eos
+        return (f"fluid.gamma = {e.gamma:g}: the Tait EOS's B = c0^2 rho0 / gamma = {e.b:.3g} "
+                f"Pa (c0 = {e.c0:.3g} m/s) is below the {-p_min:.3g} Pa of suction the plate's "
+                f"rows {-p_min / (e.rho0 * self.gravity):.3g} m above the water extrapolate, "
+                "and p = -B is zero density; allowed: fluid.gamma below "
+                f"{e.c0 * e.c0 * e.rho0 / -p_min:.3g}, or a larger fluid.coefsound")
+
     def points(self, x: np.ndarray, z: np.ndarray, kind: int, clip: bool = True) -> Particles:
         """Particles at rest at (x, z) with hydrostatic density (held at rho0 above the
         water unless clip is False) and volume dp^2."""
         head = np.clip(self.depth - z, 0.0, None) if clip else self.depth - z
-        rho = self.eos.density_at_pressure(self.eos.rho0 * self.gravity * head)
+        pressure = self.eos.rho0 * self.gravity * head
+        if len(pressure) and pressure.min() <= -self.eos.b:
+            raise SceneError(self._suction_message(float(pressure.min())))
+        rho = self.eos.density_at_pressure(pressure)
         pos = np.column_stack([x, z]).astype(np.float64)
         n = len(pos)
         # V = m / rho = dp^2: the lattice starts in equilibrium

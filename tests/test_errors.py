@@ -89,3 +89,19 @@ def test_post_processing_a_damaged_series(early, tmp_path, capsys, command, dama
         (out / "particles.pvd").unlink()
     assert main([command[0], str(out), *command[1:]]) == 2
     assert says in error_line(capsys)
+
+
+def test_a_tait_exponent_that_leaves_the_plate_s_upper_rows_no_density_is_refused(tmp_path,
+                                                                                   capsys):
+    """The plate at D extrapolates hydrostatic suction into its rows 0.05 m above the water
+    (490 Pa); the Tait EOS has no density below p = -B = -c0^2 rho0 / gamma, so gamma above
+    c0^2 rho0 / 490 Pa = 400 is refused, naming the key and its bound, before anything is
+    written; just below it the scene builds and steps."""
+    out = tmp_path / "out"
+    assert main(["run", "cases/solitary_plate.toml", "plate.position=D", "fluid.gamma=7000",
+                 "-q", "-o", str(out)]) == 2
+    line = error_line(capsys)
+    assert "fluid.gamma = 7000" in line and "allowed: fluid.gamma below 400" in line
+    assert not out.exists() or not any(out.iterdir())
+    assert main(["run", "cases/solitary_plate.toml", "plate.position=D", "fluid.gamma=399",
+                 "-q", "-o", str(out), "--max-steps", "1"]) == 0
