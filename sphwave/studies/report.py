@@ -314,18 +314,19 @@ def _plate_agreement(rows: list[dict], seed: dict) -> list[str]:
     upstream = [p for p in have if p != "D"]
     if upstream:
         worst = max(abs(_rel(by[p], seed[p], key)) for p in upstream)
-        out.append(f"- Gauge I (2 m before the plate, the incident wave): ours "
-                   f"{listed(series(by, key, have))} at {', '.join(have)}; the seed's agree "
-                   f"within {100 * worst:.0f} % at {', '.join(upstream)}"
-                   + (f", and its {seed['D'][key]:.4f} at D (ours "
-                      f"{_percent(_rel(by['D'], seed['D'], key))} %) cannot be the incident "
-                      "wave, whose crest passes gauge I before anything the plate reflects "
-                      "gets back to it" if "D" in have and _rel(by["D"], seed["D"], key) > 0.1
-                      else "") + ".")
-    key, bcd = "max_H_over_h_gauge_II", [p for p in "ABC" if p in have]
-    if len(bcd) >= 2:
-        ours, theirs = series(by, key, bcd), series(seed, key, bcd)
-        out.append(f"- Gauge II (over the plate), {'-'.join(bcd)}: ours {_trend(ours)} "
+        line = (f"- Gauge I (2 m before the plate, the incident wave): ours "
+                f"{listed(series(by, key, have))} at {', '.join(have)}; the seed's agree "
+                f"within {100 * worst:.0f} % at {', '.join(upstream)}")
+        at_d = _rel(by["D"], seed["D"], key) if "D" in have else math.nan
+        if at_d > 0.1:  # the seed's D far below the wave that reaches gauge I first
+            line += (f", and its {seed['D'][key]:.4f} at D (ours {_percent(at_d)} %) cannot be "
+                     "the incident wave, whose crest passes gauge I before anything the plate "
+                     "reflects gets back to it")
+        out.append(line + ".")
+    key, submerged = "max_H_over_h_gauge_II", [p for p in "ABC" if p in have]
+    if len(submerged) >= 2:
+        ours, theirs = series(by, key, submerged), series(seed, key, submerged)
+        out.append(f"- Gauge II (over the plate), {'-'.join(submerged)}: ours {_trend(ours)} "
                    f"({listed(ours)}), the seed's {_trend(theirs)} ({listed(theirs)}). A wave "
                    "running onto the shallower water over the plate shoals: Green's law "
                    "(d/d')^(1/4) gives 1.19 H over a long plate at B and 1.41 H at C. At D "

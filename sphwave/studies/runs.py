@@ -98,7 +98,6 @@ def _run_logged(spec: RunSpec, log) -> dict:
               f"{numba.get_num_threads()} Numba threads"
               f"{', resuming from ' + CHECKPOINT if resume else ''}\n")
     sim = make_simulation(spec.scene, spec.outdir, progress=False, resume=resume)
-    start = time.perf_counter()
     status, message = "ok", ""
     signals = (stopping_on_signals(sim) if threading.current_thread() is threading.main_thread()
                else contextlib.nullcontext())
@@ -113,7 +112,7 @@ def _run_logged(spec: RunSpec, log) -> dict:
         raise StudyInterrupted(sim.stop_signal)
     row = {**spec.values, "status": status, "message": message,
            "particles": sim.solver.particles.n, "steps": sim.steps, "t_end": sim.t,
-           "wall_s": sim.wall_time_before + time.perf_counter() - start}
+           "wall_s": sim.elapsed()}
     if spec.metrics is not None:
         try:
             row.update(spec.metrics(spec.outdir, spec.scene))
