@@ -44,7 +44,9 @@ def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
     xsph = XSPH(ph.xsph) if ph.xsph > 0.0 else None
     filters = {"mls": MLSFilter, "shepard": ShepardFilter}
     dfilter = filters[ph.density_filter](ph.filter_every) if ph.density_filter in filters else None
-    walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every) if ph.boundary == "mdbc" else None
+    walls = None
+    if ph.boundary == "mdbc":
+        walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every, open=ph.wall_surface == "ghost")
     return Scheme(scene.fluid.gravity, laminar, artificial, diffusion, xsph,
                   density_filter=dfilter, walls=walls, hydrostatic=hydrostatic)
 

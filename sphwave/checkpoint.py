@@ -27,8 +27,9 @@ from sphwave.scene import SceneError
 from sphwave.schedules import TimeInterval
 
 NAME = "checkpoint.h5"
-FORMAT = 1
-SOLVER_ARRAYS = ("press", "cell", "cell_start", "_pos_sorted", "_pos_n", "_vel_n", "_rho_n")
+FORMAT = 2  # 2: the solver's walls near the surface (_near_surface)
+SOLVER_ARRAYS = ("press", "cell", "cell_start", "_pos_sorted", "_pos_n", "_vel_n", "_rho_n",
+                 "_near_surface")
 RATES = ("acc", "drho", "xsph", "visc_rate")
 
 

@@ -107,12 +107,13 @@ def _gauges(args: argparse.Namespace) -> int:
         raise SceneError(f"--sensor: expected X Z pairs, got {len(args.sensor)} numbers")
     if args.sensor_size < 0:
         raise SceneError(f"--sensor-size = {args.sensor_size:g}: must be >= 0")
-    if not (args.x or args.point or args.sensor or args.plate):
-        raise SceneError("gauges: nothing to extract; give --x, --point, --sensor or --plate")
+    if not (args.x or args.point or args.sensor or args.plate or args.runup):
+        raise SceneError("gauges: nothing to extract; give --x, --point, --sensor, --plate "
+                         "or --runup")
     points = list(zip(args.point[::2], args.point[1::2], strict=True))
     sensors = list(zip(args.sensor[::2], args.sensor[1::2], strict=True))
     result = extract_gauges(args.outdir, args.x, points, plate=args.plate, sensors=sensors,
-                            sensor_size=args.sensor_size)
+                            sensor_size=args.sensor_size, runup=args.runup)
     write_gauges(result, path)
     t = result["time"]
     eta = f", max |eta| = {abs(result['eta']).max():.4g} m" if args.x else ""
@@ -273,6 +274,8 @@ def build_parser() -> argparse.ArgumentParser:
     gauges.add_argument("--plate", action="store_true",
                         help="also the plate's vertical force and the pressures above and "
                              "below its middle (as the run's /plate)")
+    gauges.add_argument("--runup", action="store_true",
+                        help="also the highest water on each solid face (as the run's /runup)")
     gauges.add_argument("--sensor", type=float, nargs="+", metavar="X Z", default=[],
                         help="pressure sensors on solid faces (x z pairs, m; as [probes])")
     gauges.add_argument("--sensor-size", type=float, default=0.0, metavar="M",

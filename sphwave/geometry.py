@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphwave.boundaries import EndWall, FlatBed, Piston, Plate, SlopingBed
-from sphwave.boundaries.polyline import nearest_points
 from sphwave.particles import FLUID, GHOST_RAISE, GHOST_RESET, NO_GHOST, Particles
 from sphwave.physics.eos import TaitEOS
+from sphwave.polyline import nearest_points
+from sphwave.runup import Face
 from sphwave.scene import SceneError
 
 
@@ -111,6 +112,12 @@ class Flume:
         if self.plate is not None and self.plate.on_bed:
             bed = self.plate.step(bed)
         return np.array([(0.0, self.height), *bed, (self.length, self.height)])
+
+    def runup_faces(self, piston_x: float = 0.0) -> list[Face]:
+        """The solids' faces that water can run up (runup.py), in the order of `boundaries`:
+        a sloping bed, the piston's face at x = piston_x, the end wall, a plate's ends and
+        top (a flat bed has none)."""
+        return [f for b in self.boundaries for f in b.runup_faces(piston_x, self.height)]
 
     def floor(self, x: float) -> float:
         """The height of the solid under x where a free-surface search stops: the bed, or

@@ -27,6 +27,7 @@ from sphwave.geometry import Flume
 from sphwave.io.vtu import Snapshot, read_pvd, read_vtu
 from sphwave.kernels import Kernel, make_kernel
 from sphwave.neighbors import CellGrid
+from sphwave.particles import FLUID
 from sphwave.probes import (
     Cloud,
     field,
@@ -35,6 +36,7 @@ from sphwave.probes import (
     sensor_pressures,
     volume_surface,
 )
+from sphwave.runup import face_levels
 from sphwave.scene import Scene, SceneError, load_scene
 from sphwave.scheme import Solids
 from sphwave.sensors import place_sensors
@@ -43,7 +45,7 @@ from sphwave.solver import flume_grid
 UNITS = {"time": "s", "x": "m", "eta": "m", "eta_volume": "m", "points": "m", "pressure": "Pa",
          "sensors": "m", "sensor_pressure": "Pa",
          "velocity_x": "m/s", "velocity_z": "m/s", "force_z": "N/m", "pressure_above": "Pa",
-         "pressure_below": "Pa"}
+         "pressure_below": "Pa", "runup": "m", "runup_x": "m"}
 _POINT_COLUMNS = {"pressure": "p", "velocity_x": "u", "velocity_z": "w"}
 _PLATE_COLUMNS = ("force_z", "pressure_above", "pressure_below")
 
@@ -134,7 +136,7 @@ def _refuse_inside_solids(fl, xs: np.ndarray, pts: np.ndarray) -> None:
 def extract_gauges(outdir: str | Path, x: Sequence[float],
                    points: Sequence[tuple[float, float]] = (),
                    plate: bool = False, sensors: Sequence[tuple[float, float]] = (),
-                   sensor_size: float = 0.0) -> dict[str, np.ndarray]:
+                   sensor_size: float = 0.0, runup: bool = False) -> dict[str, np.ndarray]:
     """Gauges at every snapshot: time (n_t,), x (n_x,), eta (n_t, n_x) = surface - depth
     by the kernel sum, eta_volume (n_t, n_x) by the water's volume (probes.py);
     with points ((x, z) pairs) also points (n_p, 2) and the interpolated pressure,
@@ -142,8 +144,10 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     pressures above and below it at its middle (n_t,), as the run's /plate records them.
     With `sensors` ((x, z) on solid faces) the pressure sensors' centres on their faces,
     sensors (n_s, 2), and their readings, sensor_pressure (n_t, n_s), each averaged over
-    `sensor_size` along its face as the run's /probes records them (sensors.py). Units in
-    UNITS."""
+    `sensor_size` along its face as the run's /probes records them (sensors.py). With
+    `runup`, the faces' names, faces (n_f,), and the water's level on each above the still
+    level, runup (n_t, n_f), with where it touches, runup_x, as the run's /runup
+    (runup.py). Units in UNITS."""
     out = load_output(outdir)
     fl, kern = out.flume, out.kernel
     if plate and fl.plate is None:
@@ -161,6 +165,10 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     if placed:
         result["sensors"] = np.array([s.centre for s in placed])
         result["sensor_pressure"] = np.empty((n_t, len(placed)))
+    if runup:
+        result["faces"] = np.array([f.name for f in fl.runup_faces()])
+        result["runup"] = np.empty((n_t, len(result["faces"])))
+        result["runup_x"] = np.empty((n_t, len(result["faces"])))
     if plate:
         result |= {key: np.empty(n_t) for key in _PLATE_COLUMNS}
         middle = out.scene.plate.start + 0.5 * out.scene.plate.length
@@ -177,6 +185,10 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
                                 ("velocity_z", snap.vel[:, 1])):
                 result[key][i] = field(cloud, kern, out.solids.plate, values, pts[:, 0],
                                        pts[:, 1])
+        if runup:
+            fluid = snap.pos[snap.kind == FLUID]
+            z, x_r = face_levels(fluid, fl.runup_faces(piston_x), fl.dp)
+            result["runup"][i], result["runup_x"][i] = z - fl.depth, x_r
         if placed:
             result["sensor_pressure"][i] = sensor_pressures(
                 cloud, kern, out.solids.plate, snap.pressure, placed)
@@ -203,6 +215,10 @@ def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]
         if key in result:
             names.append(f"plate_{key}")
             cols.append(result[key][:, None])
+    if "faces" in result:
+        short = [str(f).replace(" ", "_") for f in result["faces"]]
+        names += [f"runup_{f}" for f in short] + [f"runup_x_{f}" for f in short]
+        cols += [result["runup"], result["runup_x"]]
     return names, np.hstack(cols)
 
 
@@ -223,5 +239,7 @@ def write_gauges(result: dict[str, np.ndarray], path: str | Path) -> Path:
         return path
     with h5py.File(path, "w") as f:
         for key, value in result.items():
+            if value.dtype.kind == "U":  # names (h5py stores bytes)
+                value = value.astype("S")
             f.create_dataset(key, data=value).attrs["units"] = UNITS.get(key, "")
     return path

@@ -71,8 +71,7 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
         every = scene.probes.interval
         sim.callbacks["probes"] = SensorSampler(
             sensors, series, TimeInterval(every) if every > 0 else IterationInterval(1))
-    if scene.bed is not None:
-        sim.callbacks["runup"] = RunupProbe(series, replace(sample))
+    sim.callbacks["runup"] = RunupProbe(solver.flume, series, replace(sample))
     if solver.piston.motion is not None:
         sim.callbacks["energy"] = EnergyBudget(series, IterationInterval(5))
     if progress:

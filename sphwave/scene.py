@@ -234,6 +234,12 @@ class Physics:
                             "(dbc, Crespo et al. 2007, the seed) or also reset from a "
                             "mirrored ghost node (mdbc, English et al. 2021; needs a "
                             "density_filter)")
+    wall_surface: str = _choice("continuity", "continuity", "ghost", doc="with mdbc, the "
+                                "density of walls near the free surface: by continuity (a dry "
+                                "wall becomes a lid that pushes climbing water back), or every "
+                                "step from the ghost node with the support's empty part at "
+                                "p = 0 (ghost: water climbs walls; still water stands 0.2 dp "
+                                "low at a wall at 10 ppd; docs/method.md, Contact line)")
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from sphwave.neighbors import (
     moved_beyond,
 )
 from sphwave.particles import FLUID, Particles
-from sphwave.physics.boundary import ModifiedDBC, wall_density
+from sphwave.physics.boundary import ModifiedDBC, surface_density, wall_density
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
 from sphwave.scheme import Scheme, Solids
@@ -67,8 +67,11 @@ class Solver:
         self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
+        self._near_surface = np.zeros(n, dtype=np.int8)  # walls near the surface (reset_walls)
         self.move_boundaries(self.t)
         self.sort()
+        if self.scheme.walls is not None:  # which walls the per-step pass keeps open
+            self.reset_walls(into=np.empty_like(p.rho))
         self.rates()
 
     @property
@@ -107,7 +110,7 @@ class Solver:
         cells = cell_of_particles(p.pos, self.grid)
         order, self.cell_start = counting_sort(cells, self.grid.ncells)
         p.reorder(order)
-        for name in ("_pos_n", "_vel_n", "_rho_n"):  # a sort may come in mid-step
+        for name in ("_pos_n", "_vel_n", "_rho_n", "_near_surface"):  # a sort may come mid-step
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
         self.cell = cells[order]
         self.pairs = build_pairs(p.pos, p.kind == FLUID, self.neighbours,
@@ -134,13 +137,30 @@ class Solver:
                        isinstance(f, MLSFilter), self.solids.plate, out)
         p.rho[:] = out
 
-    def reset_walls(self) -> None:
-        """Wall densities from their ghost nodes (physics/boundary.py)."""
+    def reset_walls(self, into: np.ndarray | None = None) -> None:
+        """Wall densities from their ghost nodes (physics/boundary.py); notes which walls are
+        near the free surface. With `into`, the densities go there, not into the particles
+        (only the note is kept)."""
         p = self.particles
-        reset = p.rho.copy()
+        reset = p.rho.copy() if into is None else into
+        reset[:] = p.rho
         wall_density(p.pos, p.mirror, p.ghost, p.rho, p.mass, p.kind, self.cell_start, self.grid,
                      self.kernel, self.solids.plate, self.solids.ghosted, self.scheme.walls,
-                     reset)
+                     reset, self._near_surface)
+        if into is None:
+            p.rho[:] = reset
+
+    def open_surface_walls(self) -> None:
+        """The walls near the free surface at the last reset take their ghost's open value
+        (physics/boundary.py, `surface_density`): every step, so that no wall above the water
+        gathers density by continuity between resets."""
+        p = self.particles
+        walls = np.flatnonzero(self._near_surface)
+        if walls.shape[0] == 0:
+            return
+        reset = p.rho.copy()
+        surface_density(walls, p.pos, p.mirror, p.rho, p.mass, p.kind, self.cell_start,
+                        self.grid, self.kernel, self.solids.plate, self.scheme.walls, reset)
         p.rho[:] = reset
 
     def stable_dt(self) -> float:
@@ -176,6 +196,8 @@ class Solver:
         self.steps += 1
         self.dt = dt
         self.move_boundaries(self.t)
+        if self.scheme.walls is not None and self.scheme.walls.open:
+            self.open_surface_walls()
         self.rates()
         if not midpoint:
             self.close_density(dt)

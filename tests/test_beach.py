@@ -111,12 +111,14 @@ def test_no_leak_at_the_toe_or_the_shoreline(still_beach):
 
 
 def test_runup_probe_finds_the_still_shoreline(still_beach):
-    """In still water the water's edge stays at the still level: /runup within half a
-    spacing of it (the top row's particles start dp/2 under the surface; the edge is the top
-    of the highest wetted particle's cell)."""
+    """In still water the water's edge stays at the still level: the sloping bed's /runup
+    within half a spacing of it (the top row's particles start dp/2 under the surface, and
+    the level is the top of the highest touching particle's cell: runup.py), and where the
+    slope reaches it within 20 spacings of the still shoreline (1:20: ten times that)."""
     _, out, _, _ = still_beach
     with h5py.File(out / "timeseries.h5") as f:
-        runup, x = f["runup/runup"][:], f["runup/x"][:]
+        bed = [n.decode() for n in f["runup/faces"][:]].index("sloping bed")
+        runup, x = f["runup/runup"][:, bed], f["runup/x"][:, bed]
     assert len(runup) > 100
     assert np.abs(runup).max() < 0.5 * DP
     assert np.abs(x - (0.2 + 20.0 * DEPTH)).max() < 20.0 * DP

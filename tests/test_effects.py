@@ -107,3 +107,20 @@ def test_wall_repulsion_acts_only_closer_than_dp():
     push = on.acc[b, 1] - off.acc[a, 1]
     # one pair (the bed's diagonal neighbours are 1.1 dp away): equal up to rounding
     assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=1e-9)
+
+
+@pytest.mark.parametrize("wall_surface, calls", [("ghost", 40), ("continuity", 0)])
+def test_the_walls_surface_pass_runs_only_when_named(monkeypatch, wall_surface, calls):
+    """physics.wall_surface = "ghost" (the default) runs the walls' per-step surface pass
+    (physics/boundary.py) at every step; "continuity" never calls it."""
+    from sphwave import solver as solver_module
+
+    count = []
+    real = solver_module.surface_density
+    monkeypatch.setattr(solver_module, "surface_density",
+                        lambda *a: (count.append(1), real(*a))[1])
+    s = build_solver(scene_from_dict({"domain": {"length": 0.6}, "resolution": {"dp": 0.04},
+                                      "physics": {"wall_surface": wall_surface}}))
+    for _ in range(40):
+        s.step()
+    assert len(count) == calls

@@ -48,3 +48,24 @@ def grimshaw(xi: np.ndarray, height: float, depth: float) -> np.ndarray:
     q2 = np.tanh(arg) ** 2
     return depth * (e * s2 - 0.75 * e**2 * s2 * q2
                     + e**3 * (5.0 / 8 * s2 * q2 - 101.0 / 80 * s2 * s2 * q2))
+
+
+def su_mirie_runup(height: float, depth: float) -> float:
+    """The highest water at a vertical wall that reflects the wave, over the still level
+    (m): Su & Mirie's (1980, J. Fluid Mech. 98, 509-525) third-order head-on collision,
+    R / h = 2 eps + eps^2 / 2 + 3 eps^3 / 4 (Chan & Street's 1970 experiments within about
+    2 % up to eps = 0.65)."""
+    e = height / depth
+    return depth * (2.0 * e + 0.5 * e**2 + 0.75 * e**3)
+
+
+def synolakis_runup(height: float, depth: float, cot_beta: float) -> float:
+    """Run-up on a plane beach of slope 1 : cot_beta of a wave that does not break (m),
+    Synolakis (1987, J. Fluid Mech. 185, 523-545): R / d = 2.831 sqrt(cot beta) (H/d)^(5/4)
+    (on 1:19.85 it holds below H/d = 0.044, where the waves begin to break)."""
+    return depth * 2.831 * math.sqrt(cot_beta) * (height / depth) ** 1.25
+
+
+def synolakis_breaking_runup(height: float, depth: float) -> float:
+    """Synolakis' (1987) fit to his breaking waves on 1:19.85 (m): R / d = 1.109 (H/d)^0.582."""
+    return depth * 1.109 * (height / depth) ** 0.582

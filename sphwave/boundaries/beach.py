@@ -15,7 +15,7 @@ the highest bed particle of each lattice column, which lies from dp/2 below to d
 the profile; a fluid particle resting on a stair can be dp/2 below the profile and still be
 outside the solid, and one at a riser is a stair's width from being inside. The checks for
 fluid inside the solid (`penetration`, and Flume.outside through it) use the staircase; the
-run-up uses the profile. (Columns shifted to follow the profile, with the fluid's
+run-up (runup.py) is read on the profile. (Columns shifted to follow the profile, with the fluid's
 lattice kept, left rows of holes over the slope and still water reached 30 % of sqrt(g d):
 docs/notebook.md, 2026-12-16.)
 """
@@ -28,6 +28,7 @@ import numpy as np
 
 from sphwave.boundaries.walls import Wall
 from sphwave.particles import FIXED, Particles
+from sphwave.runup import Face
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,10 @@ class SlopingBed(Wall):
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 1] < self.height(pos[:, 0])
 
+    def runup_faces(self, piston_x: float, height: float) -> list[Face]:
+        """The profile itself (the run-up is read on the slope, not on the staircase)."""
+        return [Face(self.name, np.asarray(self.profile, dtype=np.float64))]
+
     def surface_height(self, x: np.ndarray) -> np.ndarray:
         """The staircase's top over x: dp/2 above the highest bed particle of the lattice
         column x lies in (at z = dp/2 + k dp, below the profile: `particles`),
@@ -85,15 +90,3 @@ class SlopingBed(Wall):
             open_side = self.surface_height(x + side * dp) <= z
             depth = np.where(open_side, np.minimum(depth, way), depth)
         return np.maximum(depth, 0.0)
-
-    def shoreline(self, pos: np.ndarray) -> tuple[float, float]:
-        """(x, z) of the water's edge on the bed: the fluid particle furthest up the slope
-        among those within 1.5 dp of the profile (the wetted film; its first layer sits
-        dp/2 to dp above the bed), at the top of its cell, z + dp/2, where the water's
-        surface meets the bed (still water: the top row's particles at h - dp/2 give h).
-        `pos` holds the fluid particles."""
-        wet = pos[:, 1] - self.height(pos[:, 0]) < 1.5 * self.dp
-        if not wet.any():
-            return float("nan"), float("nan")
-        i = np.flatnonzero(wet)[np.argmax(pos[wet, 0])]
-        return float(pos[i, 0]), float(pos[i, 1] + 0.5 * self.dp)

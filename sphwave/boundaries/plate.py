@@ -25,6 +25,7 @@ import numpy as np
 
 from sphwave.particles import FIXED, PLATE_BOTTOM, PLATE_TOP, Particles
 from sphwave.physics.plate import ThinPlate
+from sphwave.runup import Face
 
 
 @dataclass(frozen=True)
@@ -101,6 +102,14 @@ class Plate:
         """(x0, x1, z) of the effective top face, where a surface search stops."""
         x0, x1 = self.extent()
         return x0, x1, self.faces[1]
+
+    def runup_faces(self, piston_x: float, height: float) -> list[Face]:
+        """Its seaward end, top face and shoreward end (runup.py)."""
+        x0, x1 = self.extent()
+        bottom, top = self.faces
+        return [Face("plate seaward end", np.array([[x0, bottom], [x0, top]])),
+                Face("plate top", np.array([[x0, top], [x1, top]])),
+                Face("plate shoreward end", np.array([[x1, top], [x1, bottom]]))]
 
     def particles(self, lattice) -> list[Particles]:
         dp, xs = self.dp, self.columns

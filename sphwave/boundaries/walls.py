@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sphwave.particles import FIXED, MOVING, Particles
+from sphwave.runup import Face
 from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
 
@@ -27,6 +28,10 @@ class Wall:
 
     def drawn(self, pos: np.ndarray, kind: np.ndarray) -> np.ndarray:
         return np.ones(len(pos), dtype=bool)
+
+    def runup_faces(self, piston_x: float, height: float) -> list[Face]:
+        """The faces water can run up (runup.py); none for a flat bed."""
+        return []
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,9 @@ class EndWall(Wall):
 
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 0] > self.length
+
+    def runup_faces(self, piston_x: float, height: float) -> list[Face]:
+        return [Face(self.name, np.array([[self.length, 0.0], [self.length, height]]))]
 
     def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         return np.maximum(pos[:, 0] - self.length, 0.0)
@@ -148,6 +156,9 @@ class Piston(Wall):
 
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 0] < 0.0
+
+    def runup_faces(self, piston_x: float, height: float) -> list[Face]:
+        return [Face(self.name, np.array([[piston_x, height], [piston_x, 0.0]]))]
 
     def penetration(self, pos: np.ndarray, piston_x: float = 0.0) -> np.ndarray:
         return np.maximum(piston_x - pos[:, 0], 0.0)

@@ -1,4 +1,4 @@
-"""In-run gauges: the free-surface elevation at fixed x, and the run-up on a sloping bed."""
+"""In-run gauges: the free-surface elevation at fixed x, and the run-up on the solids' faces."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import numpy as np
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.particles import FLUID
 from sphwave.probes import Cloud, free_surface, volume_surface
+from sphwave.runup import face_levels
 
 
 class GaugeSampler:
@@ -30,18 +31,21 @@ class GaugeSampler:
 
 
 class RunupProbe:
-    """The water's edge on a sloping bed (SlopingBed.shoreline) -> /runup/{time, x, z,
-    runup}, runup = z - h, the height of the edge above the still-water level."""
+    """The water level on each solid face that water can run up (runup.py, Flume.runup_faces)
+    -> /runup/{time, z, x, runup} (n_t, n_faces), runup = z - h, the height above the
+    still-water level (NaN on a face no water touches), and /runup/faces, their names."""
 
     UNITS = {"time": "s", "x": "m", "z": "m", "runup": "m"}
 
-    def __init__(self, series: TimeSeriesFile, schedule) -> None:
+    def __init__(self, flume, series: TimeSeriesFile, schedule) -> None:
         self.series = series
         self.schedule = schedule
+        names = [f.name for f in flume.runup_faces()]
+        series.set_static("runup/faces", np.array(names, dtype="S"))
 
     def __call__(self, sim) -> None:
         s = sim.solver
         p, fl = s.particles, s.flume
-        x, z = fl.bed.shoreline(p.pos[p.kind == FLUID])
-        self.series.append("runup", {"time": s.t, "x": x, "z": z, "runup": z - fl.depth},
+        z, x = face_levels(p.pos[p.kind == FLUID], fl.runup_faces(s.piston_x()), fl.dp)
+        self.series.append("runup", {"time": s.t, "z": z, "x": x, "runup": z - fl.depth},
                            self.UNITS)

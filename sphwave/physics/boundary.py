@@ -21,11 +21,29 @@ boundary, so that a wall never pulls the fluid towards itself.
 
 Between resets (every `every` steps, the density filter's period) the walls keep the dynamic
 boundary's continuity equation, and with it its stiff response to fluid pressing on them: the
-reset removes the slow drift, not the fast repulsion. Near the free surface (where sum V W
-over the fluid and the solids at the ghost is < `full`) the walls keep the continuity value:
-there the ghost value copies the surface particles' density noise into the wall, which then
-pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h) at the wall-surface
-corners within 0.1 s when every wall took its ghost value).
+reset removes the slow drift, not the fast repulsion.
+
+Near the free surface (where sum V W over the fluid and the solids at the ghost is < `full`)
+the extrapolation is not used: there it copies the surface particles' density noise into the
+wall, which then pushes them off it (a 1 m still-water tank at 10 ppd: 8 % of sqrt(g h) at the
+wall-surface corners within 0.1 s when every wall took its extrapolated value). With `open`
+(`physics.wall_surface = "ghost"`; the default is `"continuity"`) such a wall takes the
+ghost's density with the empty part of its support at p = 0,
+
+    rho_b = rho0 + sum_f V_f W_gf (rho_f - rho0)    (>= rho0),
+
+at every reset and, between resets, at every step (`surface_density`, over the walls that were
+near the surface at the last reset): a weighted mean that smooths the noise and falls to rho0
+as the water leaves. It pushes still water near the surface a little harder than the
+hydrostatic lattice does: at 10 ppd the surface beside a wall settles 0.19 dp low (0 with
+continuity), and in water two or three spacings deep over a staircase beach a particle sank
+0.27 dp into a stair, so it is not the default (docs/notebook.md, 2026-12-17). Without it
+(`"continuity"`) those walls keep their continuity density,
+and a wall above the water then acts as a lid: fluid rising into a dry wall particle's support
+raises its density by continuity, though nothing is compressed, and the clamp at rho0 keeps it
+raised, so the wall pushes the climbing water back (the seed's wave at a vertical wall, 10 ppd:
+wall particles above the water at +3.4 kPa, the first fluid column never above the still
+level, the run-up at the wall a fifth of Su & Mirie's; docs/notebook.md, 2026-12-17).
 
 A moving piston keeps the dynamic boundary, and the bed within one kernel support of its
 stroke (Piston.foot, boundaries/walls.py) is only raised to its ghost's value, never lowered
@@ -59,50 +77,87 @@ class ModifiedDBC(NamedTuple):
     # det A below this drops the gradient (a full lattice support gives about 0.077 at h = 2 dp
     # with Wendland C2, a ghost dp/2 below the surface 0.011, dp/2 above it 4.5e-4)
     det_min: float = 1e-3
-    # sum V W (fluid and solid) at the ghost below which the continuity value is kept
+    # sum V W (fluid and solid) at the ghost below which the wall is near the free surface
     full: float = 0.9
+    # near the free surface: the ghost's value with the empty support at p = 0 (True), or the
+    # continuity value (False)
+    open: bool = True
+
+
+@njit(cache=True, inline="always")
+def _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel, plate):
+    """The fluid's MLS moments (physics/mls.py, offsets in units of h) at wall a's ghost node
+    and the filled share of its support, sum V W over the fluid and the solids it sees."""
+    h = kern.h
+    inv_h = 1.0 / h
+    supp2 = 4.0 * h * h
+    xg = pos[a, 0] + mirror[a, 0]
+    zg = pos[a, 1] + mirror[a, 1]
+    cell = cell_index(grid, xg, zg)
+    m = NO_MOMENTS
+    filled = 0.0
+    for dcol in range(-1, 2):
+        lo, hi = column_range(cell_start, cell, dcol, grid.nx, grid.nz)
+        for b in range(lo, hi):
+            dx = (pos[b, 0] - xg) * inv_h
+            dz = (pos[b, 1] - zg) * inv_h
+            r2 = dx * dx + dz * dz
+            if r2 * h * h >= supp2:
+                continue
+            if not visible(plate, xg, zg, pos[b, 0], pos[b, 1], kind[b]):
+                continue
+            mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
+            vw = mw / rho[b]
+            filled += vw
+            if kind[b] == FLUID:
+                m = add_moments(m, vw, mw, dx, dz)
+    return m, filled
+
+
+@njit(cache=True, inline="always")
+def _open_value(m, rho0):
+    """The ghost's density with the empty part of its support at p = 0 (see above), >= rho0."""
+    return max(rho0 + m[6] - rho0 * m[0], rho0)
 
 
 @njit(cache=True, parallel=True)
 def wall_density(pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel,
-                 plate, ghosted: int, mdbc: ModifiedDBC, out):
+                 plate, ghosted: int, mdbc: ModifiedDBC, out, near):
     """Into `out` (a copy of rho on entry), the density of every particle of a ghosted kind
     (bit k of `ghosted` for kind k, Solids.ghosted) that has a ghost node (`ghost` not
-    NO_GHOST) whose support is full, from the fluid there: the ghost's value (GHOST_RESET) or
-    the larger of it and its own (GHOST_RAISE); the others keep theirs. `plate` is the thin
-    plate's visibility or None. Every ghost reads the densities before the reset: writing
-    into rho itself raced (a ghost's sum over solids read walls that another thread was
-    resetting), and runs on two threads did not repeat bit for bit."""
-    h = kern.h
-    inv_h = 1.0 / h
-    supp2 = 4.0 * h * h
+    NO_GHOST): where its support is full, the ghost's extrapolated value (GHOST_RESET) or
+    the larger of it and its own (GHOST_RAISE); near the free surface the open value (with
+    `mdbc.open`) or its own. `near[a]` is set to 1 for the walls near the free surface, 0
+    for the others. `plate` is the thin plate's visibility or None. Every ghost reads the
+    densities before the reset: writing into rho itself raced (a ghost's sum over solids
+    read walls that another thread was resetting), and runs on two threads did not repeat
+    bit for bit."""
+    inv_h = 1.0 / kern.h
     for a in prange(pos.shape[0]):
+        near[a] = 0
         if (ghosted >> kind[a]) & 1 == 0 or ghost[a] == NO_GHOST:
             continue  # not a wall, or a wall with no ghost node
-        xg = pos[a, 0] + mirror[a, 0]
-        zg = pos[a, 1] + mirror[a, 1]
-        cell = cell_index(grid, xg, zg)
-        m = NO_MOMENTS  # over the fluid: A and s = sum m W phi
-        filled = 0.0  # sum V W over fluid and solid: < 1 where the support reaches the air
-        for dcol in range(-1, 2):
-            lo, hi = column_range(cell_start, cell, dcol, grid.nx, grid.nz)
-            for b in range(lo, hi):
-                dx = (pos[b, 0] - xg) * inv_h
-                dz = (pos[b, 1] - zg) * inv_h
-                r2 = dx * dx + dz * dz
-                if r2 * h * h >= supp2:
-                    continue
-                if not visible(plate, xg, zg, pos[b, 0], pos[b, 1], kind[b]):
-                    continue
-                mw = mass[b] * kernel_w(kern, np.sqrt(r2) * h)
-                vw = mw / rho[b]
-                filled += vw
-                if kind[b] == FLUID:
-                    m = add_moments(m, vw, mw, dx, dz)
+        m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
         if filled < mdbc.full:
-            continue  # near the free surface: keep the density from continuity
+            near[a] = 1
+            if mdbc.open:
+                out[a] = _open_value(m, mdbc.rho0)
+            continue
         value = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
         out[a] = max(value, rho[a]) if ghost[a] == GHOST_RAISE else value
+
+
+@njit(cache=True, parallel=True)
+def surface_density(walls, pos, mirror, rho, mass, kind, cell_start, grid: CellGrid,
+                    kern: Kernel, plate, mdbc: ModifiedDBC, out):
+    """Into `out` (a copy of rho on entry), the open value of each wall in `walls` (indices,
+    the walls near the free surface at the last reset) whose ghost's support is still not
+    full; one that the water has since covered keeps its own until the next reset."""
+    for j in prange(walls.shape[0]):
+        a = walls[j]
+        m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
+        if filled < mdbc.full:
+            out[a] = _open_value(m, mdbc.rho0)
 
 
 @njit(cache=True, inline="always")

@@ -288,6 +288,11 @@ def _percent(fraction: float) -> str:
     return f"{round(100 * fraction):+d}" if math.isfinite(fraction) else "nan"
 
 
+def _pct(fraction: float) -> str:
+    """A signed percentage to a tenth ("nan %" for a missing value)."""
+    return f"{100 * fraction:+.1f} %"
+
+
 def _trend(values: list[float]) -> str:
     """How a sequence runs from its first to its last value."""
     steps = [b - a for a, b in zip(values[:-1], values[1:], strict=True)]
@@ -419,6 +424,106 @@ def _hard_table(rows: list[dict]) -> list[str]:
     return _markdown(head, body)
 
 
+RUNUP_PPD = (10, 20, 40)
+RUNUP_HEIGHTS = (0.024, 0.04)  # H/h = 0.12 and 0.2 on h = 0.2 m
+
+
+def _runup(outroot: Path) -> list[RunSpec]:
+    """cases/solitary_wall.toml at H/h = 0.12 and 0.2, 10, 20 and 40 ppd, the cheap rungs
+    first (a stopped report has them)."""
+    specs = []
+    for ppd in RUNUP_PPD:
+        for big in RUNUP_HEIGHTS:
+            scene = load_scene("cases/solitary_wall.toml", [
+                f"wavemaker.height={big}", f"resolution.dp={0.2 / ppd:g}", "output.vtu=false"])
+            specs.append(RunSpec(scene, outroot / "runup" / f"H{big:g}_ppd{ppd}",
+                                 {"H_over_h": big / 0.2, "ppd": ppd}, _runup_metrics))
+    return specs
+
+
+def _runup_metrics(outdir: Path, scene: Scene) -> dict:
+    from sphwave.analysis.runup import face_maxima, gauge_maximum, incident_crest
+    from sphwave.analysis.solitary import su_mirie_runup
+
+    h, big = scene.domain.depth, scene.wavemaker.height
+    wall = face_maxima(outdir).get("end wall", (math.nan, math.nan, math.nan))
+    kernel, volume = incident_crest(outdir, 0.5 * scene.domain.length)
+    return {"runup_over_h": wall[0] / h, "runup_time": wall[1],
+            "gauge_at_wall_over_h": gauge_maximum(outdir, scene.domain.length) / h,
+            "incident_over_H": kernel / big, "incident_volume_over_H": volume / big,
+            "theory_over_h": su_mirie_runup(big, h) / h,
+            "theory_measured_over_h": su_mirie_runup(kernel, h) / h}
+
+
+def _runup_table(rows: list[dict]) -> list[str]:
+    from sphwave.studies.accuracy import richardson_order
+
+    head = ["H/h", "ppd", "particles", "wall time", "incident crest (kernel / volume)",
+            "R/h at the wall (runup probe)", "gauge 1 mm from the wall", "Su & Mirie R/h",
+            "probe vs theory", "probe vs theory at the measured crest"]
+    body = [[f"{r['H_over_h']:.2f}", r["ppd"], f"{r['particles']:,}", _wall(r),
+             f"{r.get('incident_over_H', math.nan):.3f} / "
+             f"{r.get('incident_volume_over_H', math.nan):.3f} H",
+             f"{r.get('runup_over_h', math.nan):.4f}",
+             f"{r.get('gauge_at_wall_over_h', math.nan):.4f}",
+             f"{r.get('theory_over_h', math.nan):.4f}",
+             _pct(r.get("runup_over_h", math.nan) / r.get("theory_over_h", math.nan) - 1),
+             _pct(r.get("runup_over_h", math.nan)
+                      / r.get("theory_measured_over_h", math.nan) - 1)] for r in rows]
+    out = _markdown(head, body)
+    for e in sorted({r["H_over_h"] for r in rows}):
+        rungs = sorted((r for r in rows if abs(r["H_over_h"] - e) < 1e-9),
+                       key=lambda r: r["ppd"])
+        if len(rungs) != 3:
+            continue
+        for key, label in (("runup_over_h", "the probe"), ("gauge_at_wall_over_h",
+                                                            "the gauge")):
+            v = [r.get(key, math.nan) for r in rungs]
+            p = richardson_order(v, [r["ppd"] for r in rungs])
+            text = (f"order {p:.2f}, limit {v[2] + (v[2] - v[1]) / (2.0**p - 1.0):.4f}"
+                    if math.isfinite(p) and p > 0 else
+                    f"order {p:.2f}, the differences do not shrink" if math.isfinite(p)
+                    else "the differences change sign or vanish")
+            out += ["", f"H/h = {e:.2f}, {label}: R/h {' / '.join(f'{x:.4f}' for x in v)} "
+                    f"at 10 / 20 / 40 ppd; {text}."]
+    return out
+
+
+def _beach(outroot: Path) -> list[RunSpec]:
+    """cases/solitary_beach.toml with the breaking wave H/d = 0.2 at 20 and 40 ppd, and the
+    non-breaking H/d = 0.04 at 40 ppd (its wave 1.6 spacings tall)."""
+    specs = []
+    for big, ppd in ((0.04, 20), (0.04, 40), (0.008, 40)):
+        scene = load_scene("cases/solitary_beach.toml", [
+            f"wavemaker.height={big}", f"resolution.dp={0.2 / ppd:g}", "output.vtu=false"])
+        specs.append(RunSpec(scene, outroot / "beach" / f"H{big:g}_ppd{ppd}",
+                             {"H_over_d": big / 0.2, "ppd": ppd}, _beach_metrics))
+    return specs
+
+
+def _beach_metrics(outdir: Path, scene: Scene) -> dict:
+    from sphwave.analysis.runup import face_maxima
+    from sphwave.analysis.solitary import synolakis_breaking_runup, synolakis_runup
+
+    d, big = scene.domain.depth, scene.wavemaker.height
+    bed = face_maxima(outdir).get("sloping bed", (math.nan, math.nan, math.nan))
+    law = (synolakis_runup(big, d, 19.85) if big / d < 0.044
+           else synolakis_breaking_runup(big, d))
+    return {"runup_over_d": bed[0] / d, "runup_time": bed[1], "shoreline_x": bed[2],
+            "law_over_d": law / d, "wave_in_spacings": big / scene.resolution.dp}
+
+
+def _beach_table(rows: list[dict]) -> list[str]:
+    head = ["H/d", "ppd", "wave height in spacings", "particles", "wall time", "R/d (probe)",
+            "Synolakis R/d", "ours vs law", "highest edge at x"]
+    body = [[f"{r['H_over_d']:.2f}", r["ppd"], f"{r.get('wave_in_spacings', math.nan):.1f}",
+             f"{r['particles']:,}", _wall(r), f"{r.get('runup_over_d', math.nan):.3f}",
+             f"{r.get('law_over_d', math.nan):.3f}",
+             _pct(r.get("runup_over_d", math.nan) / r.get("law_over_d", math.nan) - 1),
+             f"{r.get('shoreline_x', math.nan):.3f} m"] for r in rows]
+    return _markdown(head, body)
+
+
 def _flume_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
     from sphwave.analysis.plots import plot_gauges_vs_theory
     from sphwave.analysis.validate import gauge_metrics
@@ -513,6 +618,18 @@ PARTS = {p.name: p for p in (
          "moving piston the total energy grows by the piston's work; the energy budgets, "
          "with the still twin's drift, are the tests' (tests/test_hard_cases.py) and "
          "validation_history.md's."),
+    Part("runup", "Run-up at a vertical wall: solitary waves H/h = 0.12 and 0.2 "
+         "(cases/solitary_wall.toml, 6 m flume)", "about 90 minutes", _runup, _runup_table,
+         "R is the highest water touching the end wall over the still level (sphwave/runup.py: "
+         "the top of the highest touching particle's cell), against Su & Mirie's (1980) "
+         "R/h = 2e + e^2/2 + 3e^3/4 at e = H/h and at the measured incident crest (the mean "
+         "of the gauges at 2 and 3 m, kernel sum); the gauge is the kernel-sum surface 1 mm "
+         "from the wall."),
+    Part("beach", "Run-up on the 1:19.85 beach (cases/solitary_beach.toml)",
+         "about 4 hours", _beach, _beach_table,
+         "R is the highest water touching the slope (sphwave/runup.py) over the still level; "
+         "the law is Synolakis' (1987) non-breaking R/d = 2.831 sqrt(cot beta) (H/d)^1.25 "
+         "below H/d = 0.044 and his breaking-wave fit R/d = 1.109 (H/d)^0.582 above."),
     Part("speed", "Speed: DualSPHysics' solitary wave over a plate, 0.5 s",
          "about 1 minute", _speed, _speed_table,
          "Wall time of the time loop, outputs included, with Numba's cache warm (a first run "
