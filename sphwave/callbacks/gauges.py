@@ -45,7 +45,19 @@ class RunupProbe:
 
     def __call__(self, sim) -> None:
         s = sim.solver
-        p, fl = s.particles, s.flume
-        z, x = face_levels(p.pos[p.kind == FLUID], fl.runup_faces(s.piston_x()), fl.dp)
-        self.series.append("runup", {"time": s.t, "z": z, "x": x, "runup": z - fl.depth},
-                           self.UNITS)
+        p, fl, g = s.particles, s.flume, s.grid
+        z, x = [], []
+        for face in fl.runup_faces(s.piston_x()):
+            # the particles are sorted by cell, column by column: the columns the face spans
+            # (and one either side, for those that moved since the sort) are one slice
+            lo = int((face.points[:, 0].min() - g.x0) // g.size) - 1
+            hi = int((face.points[:, 0].max() - g.x0) // g.size) + 1
+            first = s.cell_start[min(max(lo, 0), g.nx) * g.nz]
+            last = s.cell_start[min(max(hi + 1, 0), g.nx) * g.nz]
+            near = slice(first, last)
+            zi, xi = face_levels(p.pos[near][p.kind[near] == FLUID], [face], fl.dp)
+            z.append(zi[0])
+            x.append(xi[0])
+        z = np.array(z)
+        self.series.append("runup", {"time": s.t, "z": z, "x": np.array(x),
+                                     "runup": z - fl.depth}, self.UNITS)
