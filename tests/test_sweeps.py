@@ -167,3 +167,15 @@ def test_the_readme_s_slurm_cluster_runs_one_thread_per_worker():
     with jobqueue.SLURMCluster(cores=8, processes=8, memory="16GB") as cluster:
         script = cluster.job_script()
     assert "#SBATCH" in script and "--nthreads 1" in script and "--nworkers 8" in script
+
+
+def test_the_plot_takes_a_fixed_override_whose_value_is_a_list(tmp_path):
+    """Issue 37: `sweep ... wavemaker.height=0.01,0.02 "gauges.x=[1.0,2.0]"` ended in a
+    TypeError (a list cannot key the plot's groups) after both runs."""
+    from sphwave.studies.sweep import plot_sweep
+
+    rows = [{"wavemaker.height": h, "gauges.x": [1.0, 2.0], "crest": 0.9 * h}
+            for h in (0.01, 0.02)]
+    path = tmp_path / "sweep.png"
+    plot_sweep(rows, ["wavemaker.height", "gauges.x"], "crest", path)
+    assert path.stat().st_size > 1000

@@ -156,8 +156,8 @@ def plot_sweep(rows: list[dict], keys: list[str], metric: str, path: Path) -> No
     fig, ax = plt.subplots(figsize=(6, 4))
     first, others = keys[0], keys[1:]
     groups: dict[tuple, list[dict]] = {}
-    for r in rows:
-        groups.setdefault(tuple(r[k] for k in others), []).append(r)
+    for r in rows:  # by the values' text: a fixed override may be a list (gauges.x=[1, 2])
+        groups.setdefault(tuple(str(r[k]) for k in others), []).append(r)
     numeric = all(isinstance(r[first], int | float) for r in rows)
     labels = list(dict.fromkeys(str(r[first]) for r in rows))
     for group, members in groups.items():
