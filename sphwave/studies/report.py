@@ -431,14 +431,18 @@ RUNUP_HEIGHTS = (0.024, 0.04)  # H/h = 0.12 and 0.2 on h = 0.2 m
 def _runup(outroot: Path) -> list[RunSpec]:
     """cases/solitary_wall.toml at H/h = 0.12 and 0.2, 10, 20 and 40 ppd, the cheap rungs
     first (a stopped report has them)."""
-    specs = []
-    for ppd in RUNUP_PPD:
-        for big in RUNUP_HEIGHTS:
-            scene = load_scene("cases/solitary_wall.toml", [
-                f"wavemaker.height={big}", f"resolution.dp={0.2 / ppd:g}", "output.vtu=false"])
-            specs.append(RunSpec(scene, outroot / "runup" / f"H{big:g}_ppd{ppd}",
-                                 {"H_over_h": big / 0.2, "ppd": ppd}, _runup_metrics))
-    return specs
+    return [_wave_rung("cases/solitary_wall.toml", big, ppd, outroot / "runup",
+                       {"H_over_h": big / 0.2, "ppd": ppd}, _runup_metrics)
+            for ppd in RUNUP_PPD for big in RUNUP_HEIGHTS]
+
+
+def _wave_rung(case: str, big: float, ppd: int, folder: Path, values: dict,
+               metrics: Callable[[Path, Scene], dict], extra: tuple[str, ...] = ()) -> RunSpec:
+    """A solitary wave of height `big` in `case` (depth 0.2 m) at `ppd` particles per
+    depth, without VTU files, in folder/H<big>_ppd<ppd>."""
+    scene = load_scene(case, [f"wavemaker.height={big}", f"resolution.dp={0.2 / ppd:g}",
+                              "output.vtu=false", *extra])
+    return RunSpec(scene, folder / f"H{big:g}_ppd{ppd}", values, metrics)
 
 
 def _runup_metrics(outdir: Path, scene: Scene) -> dict:
@@ -490,15 +494,13 @@ def _runup_table(rows: list[dict]) -> list[str]:
 
 
 def _beach(outroot: Path) -> list[RunSpec]:
-    """cases/solitary_beach.toml with the breaking wave H/d = 0.2 at 20 and 40 ppd, and the
+    """cases/solitary_beach.toml with the walls near the surface from their ghosts
+    (physics.wall_surface = "ghost"): the breaking wave H/d = 0.2 at 20 and 40 ppd, and the
     non-breaking H/d = 0.04 at 40 ppd (its wave 1.6 spacings tall)."""
-    specs = []
-    for big, ppd in ((0.04, 20), (0.04, 40), (0.008, 40)):
-        scene = load_scene("cases/solitary_beach.toml", [
-            f"wavemaker.height={big}", f"resolution.dp={0.2 / ppd:g}", "output.vtu=false"])
-        specs.append(RunSpec(scene, outroot / "beach" / f"H{big:g}_ppd{ppd}",
-                             {"H_over_d": big / 0.2, "ppd": ppd}, _beach_metrics))
-    return specs
+    return [_wave_rung("cases/solitary_beach.toml", big, ppd, outroot / "beach",
+                       {"H_over_d": big / 0.2, "ppd": ppd}, _beach_metrics,
+                       ("physics.wall_surface=ghost",))
+            for big, ppd in ((0.04, 20), (0.04, 40), (0.008, 40))]
 
 
 def _beach_metrics(outdir: Path, scene: Scene) -> dict:
