@@ -190,6 +190,13 @@ def _accuracy(args: argparse.Namespace, scene) -> int:
 
     if scene.gauges is None or scene.wavemaker is None:
         raise SceneError(f"{args.case}: the accuracy study needs [gauges] and a [wavemaker]")
+    bad = [p for p in args.ppd if not p > 0]
+    if bad:
+        raise SceneError(f"--ppd {' '.join(f'{p:g}' for p in args.ppd)}: {bad[0]:g} is not a "
+                         "resolution; allowed: particles per depth > 0")
+    if len(set(args.ppd)) < len(args.ppd):
+        raise SceneError(f"--ppd {' '.join(f'{p:g}' for p in args.ppd)}: a resolution twice; "
+                         "allowed: distinct particles per depth (the order needs two or more)")
     outroot = Path(args.output) if args.output else Path("outputs") / f"accuracy_{scene.name}"
     accuracy_ladder(scene, args.ppd, outroot, not args.quiet, **_where(args))
     print((outroot / "accuracy.md").read_text())

@@ -63,6 +63,10 @@ PLATELESS = FLUME  # the flume case has no [plate]
         (["study", "accuracy", FLUME, "gauges.x=[1.0]", "wavemaker.kind=none",
           "-o", "{tmp}/a"], "[wavemaker]"),
         (["bench", "--dp", "0.05", "physics.xspj=0"], "physics.xspj"),
+        # issue 37: a ZeroDivisionError before the runs, and a log(1) divisor after them
+        (["study", "accuracy", FLUME, "--ppd", "0", "10", "-o", "{tmp}/a"], "--ppd 0 10"),
+        (["study", "accuracy", FLUME, "--ppd", "10", "10", "-o", "{tmp}/a"], "twice"),
+        (["gauges", "{tmp}"], "--runup"),
     ],
 )
 def test_every_command_refuses_bad_input_with_status_2(tmp_path, capsys, argv, named):
