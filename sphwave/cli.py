@@ -151,7 +151,11 @@ def _scenes(args: argparse.Namespace) -> int:
 
     text = scenes_markdown()
     if args.output:
-        Path(args.output).write_text(text, encoding="utf-8")
+        try:
+            Path(args.output).write_text(text, encoding="utf-8")
+        except OSError as err:  # a missing folder, a folder in its place, no permission
+            raise SceneError(f"-o {args.output}: cannot write it ({err.strerror}); give a "
+                             "file in an existing folder") from None
         print(f"wrote {args.output}")
     else:
         print(text, end="")

@@ -67,6 +67,7 @@ PLATELESS = FLUME  # the flume case has no [plate]
         (["study", "accuracy", FLUME, "--ppd", "0", "10", "-o", "{tmp}/a"], "--ppd 0 10"),
         (["study", "accuracy", FLUME, "--ppd", "10", "10", "-o", "{tmp}/a"], "twice"),
         (["gauges", "{tmp}"], "--runup"),
+        (["scenes", "--markdown", "-o", "{tmp}/no/such/scenes.md"], "existing folder"),
     ],
 )
 def test_every_command_refuses_bad_input_with_status_2(tmp_path, capsys, argv, named):
