@@ -24,6 +24,7 @@ from sphwave.callbacks import (
 )
 from sphwave.checkpoint import NAME as CHECKPOINT
 from sphwave.checkpoint import Checkpointer, restore
+from sphwave.io.folders import output_folder
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.provenance import provenance
 from sphwave.scene import Scene, scene_to_dict, write_resolved
@@ -39,8 +40,7 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
     """A Simulation of `scene` writing into `outdir` (created; the resolved scene first).
     `resume`: go on from `outdir`'s checkpoint instead (checkpoint.py); run it with
     `sim.run(resumed=True)`."""
-    outdir = Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
+    outdir = output_folder(outdir)
     origin = provenance()
     solver = build_solver(scene)
     sensors = None  # placed before anything is written: a sensor off every face is refused

@@ -68,16 +68,20 @@ PLATELESS = FLUME  # the flume case has no [plate]
         (["study", "accuracy", FLUME, "--ppd", "10", "10", "-o", "{tmp}/a"], "twice"),
         (["gauges", "{tmp}"], "--runup"),
         (["scenes", "--markdown", "-o", "{tmp}/no/such/scenes.md"], "existing folder"),
+        (["run", FLUME, "-o", "{tmp}/afile"], "a file is there"),
+        (["sweep", FLUME, "wavemaker.height=0.01,0.02", "-o", "{tmp}/afile"], "a file is there"),
     ],
 )
 def test_every_command_refuses_bad_input_with_status_2(tmp_path, capsys, argv, named):
     """One line on stderr that names what is wrong, status 2, and nothing written."""
+    (tmp_path / "afile").write_text("kept")  # an output path where a file stands
     before = set(tmp_path.iterdir())
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert named in err and err.startswith("sphwave: error:") and "\n" not in err, err
     assert set(tmp_path.iterdir()) == before
+    assert (tmp_path / "afile").read_text() == "kept"
 
 
 def test_overrides_to_a_command_without_a_scene_are_refused(tmp_path, capsys):

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from sphwave.analysis.plate import position_metrics
 from sphwave.analysis.validate import gauge_metrics
+from sphwave.io.folders import output_folder
 from sphwave.io.tables import write_table
 from sphwave.scene import Scene
 from sphwave.studies.executors import run_all
@@ -61,7 +62,7 @@ def accuracy_ladder(scene: Scene, ppds: list[float], outroot: Path, progress: bo
                     workers: int | None = None, scheduler: str | None = None,
                     threads: int | None = None) -> list[dict]:
     """Run the rungs (executors.run_all: in turn, or on Dask) and write the table and plot."""
-    outroot.mkdir(parents=True, exist_ok=True)
+    output_folder(outroot)
     specs = [_rung(scene, ppd, outroot) for ppd in sorted(ppds)]
     rows = run_all(specs, workers, scheduler, progress, threads)
     _finish(rows, outroot)

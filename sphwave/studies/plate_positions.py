@@ -10,6 +10,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from sphwave.analysis.plate import position_metrics, read_seed_table
+from sphwave.io.folders import output_folder
 from sphwave.io.tables import write_table
 from sphwave.scene import Scene
 from sphwave.studies.executors import run_all
@@ -34,7 +35,7 @@ def plate_positions(base: Scene, outroot: Path, positions=POSITIONS, progress: b
                     threads: int | None = None) -> list[dict]:
     """Run `base` with the plate at each position (executors.run_all: in turn, or on Dask);
     write study.csv, study.md, study.json and the plots."""
-    outroot.mkdir(parents=True, exist_ok=True)
+    output_folder(outroot)
     rows = run_all(position_specs(base, outroot, positions), workers, scheduler, progress, threads)
     seed = read_seed_table()
     for row in rows:

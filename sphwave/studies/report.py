@@ -20,6 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from sphwave.io.folders import output_folder
 from sphwave.provenance import git_commit
 from sphwave.scene import Scene, SceneError, load_scene
 from sphwave.studies.executors import run_all
@@ -712,7 +713,7 @@ def report(outroot: Path, only: list[str] | None = None, analyse_only: bool = Fa
     if unknown:
         raise SceneError(f"report --only {' '.join(unknown)}: unknown part; the parts are "
                          f"{', '.join(parts)}")
-    outroot.mkdir(parents=True, exist_ok=True)
+    output_folder(outroot, "OUTROOT")
     chosen = [] if analyse_only else (only or list(parts))
     done = {}
     for name, part in parts.items():

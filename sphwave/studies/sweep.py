@@ -17,6 +17,7 @@ import math
 import re
 from pathlib import Path
 
+from sphwave.io.folders import output_folder
 from sphwave.io.tables import write_table
 from sphwave.scene import Scene, SceneError, load_scene, parse_value
 from sphwave.studies.executors import run_all
@@ -126,7 +127,7 @@ def sweep(case: str | Path, axes: dict[str, list[str]], outroot: Path, zip_lists
           scheduler: str | None = None, threads: int | None = None) -> list[dict]:
     """Run the sweep (executors.run_all) and write sweep.{csv,md,json} and sweep.png."""
     specs = sweep_specs(case, axes, outroot, zip_lists)
-    outroot.mkdir(parents=True, exist_ok=True)
+    output_folder(outroot)
     rows = run_all(specs, workers, scheduler, progress, threads)
     keys = list(axes)
     metrics = [k for k in dict.fromkeys(k for r in rows for k in r)
