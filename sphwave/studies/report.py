@@ -573,6 +573,35 @@ def _waves_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list
     return [(path, "crest against distance for each theory (dotted: 10 ppd)")]
 
 
+def _runup_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for i, e in enumerate(sorted({r["H_over_h"] for r in rows})):
+        rungs = sorted((r for r in rows if abs(r["H_over_h"] - e) < 1e-9),
+                       key=lambda r: r["ppd"])
+        ppd = [r["ppd"] for r in rungs]
+        theory = rungs[0]["theory_over_h"]
+        for key, style, what in (("runup_over_h", "o-", "probe"),
+                                 ("gauge_at_wall_over_h", "s:", "gauge 1 mm off")):
+            ax.plot(ppd, [r.get(key, math.nan) / theory for r in rungs], style, color=f"C{i}",
+                    label=f"H/h = {e:.2f}, {what}")
+    ax.axhline(1.0, color="k", lw=0.5)
+    ax.set(xscale="log", xticks=list(RUNUP_PPD), xticklabels=[str(n) for n in RUNUP_PPD],
+           xlabel="particles per depth", ylabel="R / Su & Mirie's R",
+           title="run-up at a vertical wall")
+    ax.minorticks_off()
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = folder / "runup_wall.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return [(path, "run-up at the wall over Su & Mirie's, against resolution")]
+
+
 def _plate_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
     import shutil
 
@@ -627,7 +656,7 @@ PARTS = {p.name: p for p in (
          "the top of the highest touching particle's cell), against Su & Mirie's (1980) "
          "R/h = 2e + e^2/2 + 3e^3/4 at e = H/h and at the measured incident crest (the mean "
          "of the gauges at 2 and 3 m, kernel sum); the gauge is the kernel-sum surface 1 mm "
-         "from the wall."),
+         "from the wall.", _runup_figures),
     Part("beach", "Run-up on the 1:19.85 beach (cases/solitary_beach.toml)",
          "about 4 hours", _beach, _beach_table,
          "R is the highest water touching the slope (sphwave/runup.py) over the still level; "
