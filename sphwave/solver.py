@@ -70,7 +70,7 @@ class Solver:
         self._near_surface = np.zeros(n, dtype=np.int8)  # walls near the surface (reset_walls)
         self.move_boundaries(self.t)
         self.sort()
-        if self.scheme.walls is not None:  # which walls the per-step pass keeps open
+        if self.scheme.walls is not None and self.scheme.walls.open:  # the per-step pass's walls
             self.reset_walls(into=np.empty_like(p.rho))
         self.rates()
 
