@@ -12,16 +12,16 @@ from sphwave.geometry import Flume, build_flume
 from sphwave.kernels import make_kernel
 from sphwave.particles import Particles, kind_mask
 from sphwave.physics.boundary import ModifiedDBC
+from sphwave.physics.damping import DampingZone
 from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.eos import TaitEOS
 from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.repulsion import LennardJonesRepulsion
 from sphwave.physics.viscosity import LaminarViscosity, MonaghanArtificialViscosity
 from sphwave.physics.xsph import XSPH
-from sphwave.scene import Scene, SceneError, goring_piston
+from sphwave.scene import Scene, SceneError, piston_motion
 from sphwave.scheme import DensityFloor, Scheme, Solids
 from sphwave.solver import Solver
-from sphwave.wavemaker import GoringPiston, ImpulsivePiston
 
 
 def sound_speed(scene: Scene) -> float:
@@ -47,18 +47,11 @@ def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
     walls = None
     if ph.boundary == "mdbc":
         walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every, open=ph.wall_surface == "ghost")
+    zone = scene.damping
+    damping = None if zone is None else DampingZone(zone.start, zone.x1(scene.domain.length),
+                                                    zone.strength)
     return Scheme(scene.fluid.gravity, laminar, artificial, diffusion, xsph,
-                  density_filter=dfilter, walls=walls, hydrostatic=hydrostatic)
-
-
-def piston_motion(scene: Scene) -> GoringPiston | ImpulsivePiston | None:
-    """The wavemaker's prescribed motion (None: the piston stands still)."""
-    wm = scene.wavemaker
-    if wm is not None and wm.kind == "goring_piston":
-        return goring_piston(scene)
-    if wm is not None and wm.kind == "impulsive":
-        return ImpulsivePiston(wm.speed, wm.duration)
-    return None
+                  density_filter=dfilter, walls=walls, hydrostatic=hydrostatic, damping=damping)
 
 
 BYTES_PER_PARTICLE = 1024  # measured 491-536 B of arrays at the peak (docs/validation_history.md)

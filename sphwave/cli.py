@@ -1,5 +1,5 @@
-"""Command line: `sphwave run | bench | gauges | render | scenes | validate | study | sweep |
-report`."""
+"""Command line: `sphwave run | bench | gauges | render | scenes | validate | waves | study |
+sweep | report`."""
 
 from __future__ import annotations
 
@@ -172,6 +172,16 @@ def _validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _waves(args: argparse.Namespace) -> int:
+    from sphwave.analysis.wavetrain import summary, write_waves
+
+    trio = tuple(args.reflection) if args.reflection else None
+    metrics, plot = write_waves(Path(args.outdir), tuple(args.periods), trio)
+    print(summary(metrics))
+    print(f"wrote {Path(args.outdir) / 'waves.json'} and {plot}")
+    return 0
+
+
 def _study(args: argparse.Namespace) -> int:
     overrides = list(args.overrides)
     overrides += [f"resolution.dp={args.dp}"] if getattr(args, "dp", None) else []
@@ -320,6 +330,16 @@ def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
     validate = sub.add_parser("validate", help="compare a run's gauges with solitary theory")
     validate.add_argument("outdir", help="a run's output directory")
     validate.set_defaults(func=_validate)
+
+    waves = sub.add_parser("waves", help="a wave train's heights, spectra, harmonics and "
+                           "reflection (regular, irregular, focused)")
+    waves.add_argument("outdir", help="a run's output directory")
+    waves.add_argument("--periods", type=float, nargs=2, default=[5.0, 15.0],
+                       metavar=("FIRST", "LAST"), help="the paddle periods analysed as they "
+                       "pass each gauge (default 5 15)")
+    waves.add_argument("--reflection", type=float, nargs=3, metavar=("X1", "X2", "X3"),
+                       help="three gauges for Mansard & Funke's incident/reflected split")
+    waves.set_defaults(func=_waves)
 
     study = sub.add_parser("study", help="studies: plate-positions, accuracy (a ladder)")
     kinds = study.add_subparsers(dest="which", required=True, metavar="STUDY")

@@ -36,10 +36,16 @@ class Lattice:
     layers: int
     eos: TaitEOS
     gravity: float
+    behind: int = 0  # bed columns behind x = 0, where a piston that moves back travels
 
     @property
     def cols(self) -> np.ndarray:
         return self.dp * (0.5 + np.arange(round(self.length / self.dp)))
+
+    @property
+    def bed_cols(self) -> np.ndarray:
+        """The fluid's columns and, behind x = 0, `behind` more under a retreating piston."""
+        return np.concatenate([-self.dp * (0.5 + np.arange(self.behind))[::-1], self.cols])
 
     @property
     def rows(self) -> np.ndarray:
@@ -99,6 +105,7 @@ class Flume:
     piston: Piston
     end_wall: EndWall
     plate: Plate | None = None
+    behind: int = 0  # bed columns behind x = 0 (Lattice.behind)
 
     @property
     def boundaries(self) -> tuple:
@@ -111,7 +118,11 @@ class Flume:
         bed = self.bed.surface()
         if self.plate is not None and self.plate.on_bed:
             bed = self.plate.step(bed)
-        return np.array([(0.0, self.height), *bed, (self.length, self.height)])
+        # behind a piston that moves back the bed runs on; the piston itself takes no ghosts
+        behind = -self.dp * self.behind
+        start = [(0.0, self.height)] if behind == 0.0 else [(behind, self.height),
+                                                             (behind, 0.0)]
+        return np.array([*start, *bed, (self.length, self.height)])
 
     def runup_faces(self, piston_x: float = 0.0) -> list[Face]:
         """The solids' faces that water can run up (runup.py), in the order of `boundaries`:
@@ -180,10 +191,14 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
     the vertices of a sloping bed (None: flat); `motion` the piston's (wavemaker.py)."""
     layers = math.ceil(2.0 * coefh - 1e-9)
     length = round(length / dp) * dp
-    lattice = Lattice(length, height, depth, dp, layers, eos, gravity)
+    # under a piston that moves back, the bed reaches a kernel support behind its furthest
+    back = 0.0 if motion is None else motion.back
+    behind = math.ceil(back / dp - 1e-9) + layers if back > 0.0 else 0
+    lattice = Lattice(length, height, depth, dp, layers, eos, gravity, behind)
     bed = FlatBed(length) if profile is None else SlopingBed(np.asarray(profile, float), dp)
     thin = None if plate is None else Plate.on_lattice(*plate, lattice)
-    flume = Flume(length, height, depth, dp, layers, bed, Piston(motion), EndWall(length), thin)
+    flume = Flume(length, height, depth, dp, layers, bed, Piston(motion), EndWall(length), thin,
+                  behind)
     cols = lattice.cols
     fluid = lattice.solid(cols if column is None else cols[cols < column], lattice.rows, FLUID)
     taken = np.logical_or.reduce([b.takes(fluid.pos) for b in flume.boundaries])

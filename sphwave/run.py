@@ -13,6 +13,7 @@ import tomli_w
 
 from sphwave.build import build_solver
 from sphwave.callbacks import (
+    ActiveAbsorption,
     Diagnostics,
     EnergyBudget,
     GaugeSampler,
@@ -32,6 +33,7 @@ from sphwave.schedules import IterationInterval, Never, TimeInterval, WallTimeIn
 from sphwave.sensors import place_sensors
 from sphwave.settling import settle
 from sphwave.simulation import Simulation
+from sphwave.wavemakers.absorbing import AbsorbingPiston
 from sphwave.writers import TimeSeriesWriter, VTUSeries
 
 
@@ -72,6 +74,9 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
         sim.callbacks["probes"] = SensorSampler(
             sensors, series, TimeInterval(every) if every > 0 else IterationInterval(1))
     sim.callbacks["runup"] = RunupProbe(solver.flume, series, replace(sample))
+    if isinstance(solver.piston.motion, AbsorbingPiston):  # corrects the paddle every step
+        sim.callbacks["absorption"] = ActiveAbsorption(solver.piston.motion, series,
+                                                       IterationInterval(1))
     if solver.piston.motion is not None:
         sim.callbacks["energy"] = EnergyBudget(series, IterationInterval(5))
     if progress:

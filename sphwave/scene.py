@@ -21,7 +21,15 @@ from typing import Any
 
 import tomli_w
 
-from sphwave.wavemaker import THEORIES, GoringPiston, ImpulsivePiston
+from sphwave.wavemakers import (
+    ABSORPTION,
+    KINDS,
+    THEORIES,
+    GoringPiston,
+    Motion,
+    WavemakerError,
+    paddle,
+)
 
 Parser = Callable[[str, Any], Any]
 
@@ -259,22 +267,45 @@ class Time:
 
 @dataclass(frozen=True)
 class Wavemaker:
-    """The piston's motion: a Goring paddle for a solitary wave, or an impulsive start."""
+    """The piston's motion (sphwave/wavemakers/): a solitary wave, an impulsive start, or a
+    regular, irregular or focused wave train."""
 
-    kind: str = _choice("goring_piston", "goring_piston", "impulsive", "none",
+    kind: str = _choice("goring_piston", *KINDS,
                         doc="goring_piston: a solitary wave of `height`; impulsive: constant "
-                        "`speed` for `duration`; none: the piston stands")
-    height: float = _float(0.024, "> 0", unit="m", doc="solitary wave height H, < "
-                           "domain.depth")
+                        "`speed` for `duration`; regular: `height`, `period`, `order`; "
+                        "irregular: a JONSWAP sea of Hm0 = `height`, Tp = `period`; focused: a "
+                        "NewWave group of linear `crest` at `focus_x`, `focus_t`; none: the "
+                        "piston stands")
+    height: float = _float(0.024, "> 0", unit="m", doc="goring_piston: solitary wave height "
+                           "H; regular: wave height H; irregular: Hm0; < domain.depth")
     klambda: float = _float(3.8, "> 0", doc="the paddle's duration in units of the wave's "
                             "width (Goring 1978)")
     theory: str = _choice("boussinesq", *THEORIES, doc="the solitary wave whose profile and "
-                          "celerity the paddle follows (wavemaker.py)")
+                          "celerity the paddle follows (wavemakers/goring.py)")
     count: int = _int(1, ">= 1", doc="solitary waves, one after another")
     spacing: float = _float(0.0, ">= 0", unit="s", doc="time between waves (0: one wave's "
                             "paddle motion)")
     speed: float = _float(0.2, "> 0", unit="m/s", doc="impulsive: the piston's speed")
-    duration: float = _float(1.0, "> 0", unit="s", doc="impulsive: how long it moves")
+    duration: float = _float(1.0, "> 0", unit="s", doc="impulsive: how long it moves; "
+                             "irregular: how long it makes the sea (then it ramps to rest)")
+    period: float = _float(1.2, "> 0", unit="s", doc="regular: the period T; irregular, "
+                           "focused: the peak period Tp")
+    order: int = _int(2, ">= 1", doc="regular: 1 (Biesel) or 2 (with Madsen's 1971 "
+                      "correction, which cancels the free second harmonic)")
+    ramp: float = _float(2.0, ">= 0", doc="regular, irregular, focused: the ramp from and to "
+                         "rest, in (peak) periods")
+    gamma: float = _float(3.3, ">= 1", doc="irregular, focused: JONSWAP's peak enhancement "
+                          "(1: Pierson-Moskowitz)")
+    components: int = _int(128, ">= 1", doc="irregular, focused: the spectrum's components, "
+                           "spread evenly over 0.5-3 peak frequencies (theory/spectra.py)")
+    seed: int = _int(1, ">= 0", doc="irregular: the random phases' seed (the same seed, the "
+                     "same paddle motion bit for bit)")
+    crest: float = _float(0.02, "> 0", unit="m", doc="focused: the linear crest at the focus")
+    focus_x: float = _float(4.0, "> 0", unit="m", doc="focused: where the components meet")
+    focus_t: float = _float(10.0, "> 0", unit="s", doc="focused: when they meet")
+    absorption: str = _choice("none", *ABSORPTION, doc="regular, irregular, focused: awas "
+                              "also absorbs the waves coming back to the paddle "
+                              "(wavemakers/absorbing.py)")
 
 
 @dataclass(frozen=True)
@@ -307,6 +338,20 @@ class Bed:
     profile: tuple[tuple[float, float], ...] = _vertices(
         ((0.0, 0.0), (1.0, 0.0)), doc="vertices [[x, z], ...] from the piston's foot [0, 0] "
         "to the end wall, x increasing, the first segment flat beyond the piston's stroke")
+
+
+@dataclass(frozen=True)
+class Damping:
+    """A damping zone at the far end that absorbs the waves (physics/damping.py)."""
+
+    start: float = _float(10.0, ">= 0", unit="m", doc="x where it starts")
+    end: float = _float(0.0, ">= 0", unit="m", doc="x where it is strongest, and stays so "
+                        "to the end wall (0: domain.length)")
+    strength: float = _float(10.0, "> 0", unit="1/s", doc="the velocities' relaxation rate "
+                             "at `end`, beta; it grows as ((x - start) / (end - start))^2")
+
+    def x1(self, length: float) -> float:
+        return self.end if self.end > 0.0 else length
 
 
 @dataclass(frozen=True)
@@ -371,6 +416,7 @@ class Scene:
     gauges: Gauges | None = field(default=None, metadata={"section": Gauges})
     probes: Probes | None = field(default=None, metadata={"section": Probes})
     column: Column | None = field(default=None, metadata={"section": Column})
+    damping: Damping | None = field(default=None, metadata={"section": Damping})
     bed: Bed | None = field(default=None, metadata={"section": Bed})
 
     def __post_init__(self) -> None:
@@ -447,6 +493,19 @@ def _cross_check(s: Scene) -> None:
             raise _invalid("wavemaker.spacing", w.spacing,
                            f"must be 0 or >= one wave's paddle motion, {one:.4g} s (shorter, "
                            "the waves overlap at the paddle)")
+    _check_paddle(s)
+    if (z := s.damping) is not None:
+        x1 = z.x1(d.length)
+        if x1 > d.length:
+            raise _invalid("damping.end", z.end,
+                           f"must be inside the flume, <= domain.length ({d.length:g})")
+        if not z.start < x1:
+            raise _invalid("damping.start", z.start,
+                           f"must be < damping.end ({x1:g}) and inside the flume "
+                           f"(domain.length = {d.length:g})")
+        if z.start <= _piston_stroke(s):
+            raise _invalid("damping.start", z.start,
+                           f"must lie beyond the piston's stroke ({_piston_stroke(s):.4g} m)")
     if p := s.plate:
         if p.length < dp:
             raise _invalid("plate.length", p.length,
@@ -545,21 +604,33 @@ def _common_divisor(*sizes: float) -> float:
     return math.gcd(*(int(f * den) for f in fracs)) / den
 
 
+def piston_motion(s: Scene) -> Motion | None:
+    """The scene's paddle (sphwave/wavemakers/; None: the piston stands)."""
+    try:
+        return paddle(s.wavemaker, s.domain.depth, s.fluid.gravity)
+    except WavemakerError as e:
+        raise SceneError(str(e)) from None
+
+
 def _piston_stroke(s: Scene) -> float:
-    """The piston's travel (wavemaker.py)."""
-    w = s.wavemaker
-    if w is None:
-        return 0.0
-    if w.kind == "impulsive":
-        return ImpulsivePiston(w.speed, w.duration).stroke
-    return goring_piston(s).stroke
+    """The piston's largest forward travel (wavemakers/)."""
+    motion = piston_motion(s)
+    return 0.0 if motion is None else motion.stroke
 
 
-def goring_piston(s: Scene) -> GoringPiston:
-    """The scene's Goring paddle (wavemaker.py)."""
-    w = s.wavemaker
-    return GoringPiston(w.height, s.domain.depth, s.fluid.gravity, w.klambda, w.theory,
-                        w.count, w.spacing)
+def _check_paddle(s: Scene) -> None:
+    """The paddle can make the wave, and its travel either way fits the flume."""
+    motion, w = piston_motion(s), s.wavemaker
+    if motion is None:
+        return
+    if motion.stroke + motion.back > 0.5 * s.domain.length:
+        raise _invalid(f"wavemaker.{'crest' if w.kind == 'focused' else 'height'}",
+                       w.crest if w.kind == "focused" else w.height,
+                       f"the piston would travel {motion.stroke + motion.back:.4g} m, more "
+                       f"than half the flume (domain.length = {s.domain.length:g})")
+    if w.kind == "focused" and not w.focus_x < s.domain.length:
+        raise _invalid("wavemaker.focus_x", w.focus_x,
+                       f"must be inside the flume, < domain.length ({s.domain.length:g})")
 
 
 def _check_bed(s: Scene) -> None:

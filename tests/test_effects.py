@@ -111,8 +111,8 @@ def test_wall_repulsion_acts_only_closer_than_dp():
 
 @pytest.mark.parametrize("wall_surface, calls", [("ghost", 40), ("continuity", 0)])
 def test_the_walls_surface_pass_runs_only_when_named(monkeypatch, wall_surface, calls):
-    """physics.wall_surface = "ghost" (the default) runs the walls' per-step surface pass
-    (physics/boundary.py) at every step; "continuity" never calls it."""
+    """physics.wall_surface = "ghost" runs the walls' per-step surface pass
+    (physics/boundary.py) at every step; "continuity" (the default) never calls it."""
     from sphwave import solver as solver_module
 
     count = []

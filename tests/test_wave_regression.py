@@ -34,7 +34,7 @@ from sphwave.particles import FLUID
 from sphwave.run import make_simulation
 from sphwave.scene import scene_from_dict
 from sphwave.schedules import TimeInterval
-from sphwave.wavemaker import GoringPiston
+from sphwave.wavemakers import GoringPiston
 
 RECORD = Path(__file__).parent / "data" / "wave_record.json"
 H, DEPTH, G, RHO = 0.024, 0.2, 9.81, 1000.0

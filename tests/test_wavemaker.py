@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphwave.wavemaker import GoringPiston
+from sphwave.wavemakers import GoringPiston
 
 
 def test_stroke_is_reached_within_0p1_percent():
@@ -62,7 +62,7 @@ THEORY = {
 
 
 def test_every_theory_is_tested():
-    from sphwave.wavemaker import THEORIES
+    from sphwave.wavemakers import THEORIES
 
     assert sorted(THEORIES) == sorted(THEORY)
 

@@ -1,1 +1,1 @@
-"""Analysis: solitary-wave theory and the metrics that compare runs with it and with data."""
+"""Analysis: the metrics that compare runs with theory (sphwave/theory/) and with data."""

@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from sphwave.analysis.metrics import crest  # noqa: E402
-from sphwave.analysis.solitary import (  # noqa: E402
+from sphwave.theory.solitary import (  # noqa: E402
     first_order,
     grimshaw,
 )
@@ -76,3 +76,40 @@ def plot_plate_study(outroot: Path, positions: list[str]) -> list[Path]:
     return paths
 
 
+
+
+def plot_wave_train(metrics: dict, t, eta, path: Path) -> Path:
+    """A wave train (analysis/wavetrain.py): eta(t) one and three wavelengths from the
+    paddle, the mean zero-crossing height along the flume, and the harmonics (regular) or
+    Hm0 (irregular, focused) along it."""
+    gauges = [g for g in metrics["gauges"] if g.get("waves")]
+    xs = [g["x"] for g in metrics["gauges"]]
+    fig, axes = plt.subplots(3, 1, figsize=(8, 9))
+    for n in (1, 3):
+        j = min(range(len(xs)), key=lambda i: abs(xs[i] - n * metrics["wavelength"]))
+        axes[0].plot(t, eta[:, j], lw=0.8, label=f"x = {xs[j]:g} m")
+    axes[0].set(xlabel="t (s)", ylabel="eta (m)")
+    axes[0].legend(loc="upper left")
+    target = metrics["target_height"]
+    x = [g["x"] for g in gauges]
+    axes[1].errorbar(x, [g["mean_height"] / target for g in gauges],
+                     [g["height_spread"] / target for g in gauges], fmt="o-", ms=3)
+    axes[1].axhline(1.0, color="k", lw=0.8)
+    axes[1].set(xlabel="x (m)", ylabel="mean H / target",
+                title=f"periods {metrics['periods'][0]:g}-{metrics['periods'][1]:g}")
+    if metrics["kind"] == "regular":
+        axes[2].plot(x, [g["first_harmonic"] for g in gauges], "o-", ms=3, label="a1")
+        axes[2].plot(x, [g["second_harmonic"] for g in gauges], "s-", ms=3, label="a2")
+        axes[2].axhline(metrics["stokes_second_harmonic"], color="k", lw=0.8, ls="--",
+                        label="a2, Stokes (bound)")
+        axes[2].set(ylabel="amplitude (m)")
+    else:
+        axes[2].plot(x, [g["hm0"] for g in gauges], "o-", ms=3, label="Hm0")
+        axes[2].set(ylabel="Hm0 (m)")
+    axes[2].set(xlabel="x (m)")
+    axes[2].legend()
+    fig.suptitle(f"{metrics['scene']}: {metrics['kind']}, dp = {metrics['dp']:g} m")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

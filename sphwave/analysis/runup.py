@@ -1,6 +1,6 @@
 """Run-up from a run's timeseries.h5: the highest water on each face (/runup, runup.py) and
 the incident wave's crest at the gauges before the face, next to the laws for a vertical wall
-(Su & Mirie 1980) and a plane beach (Synolakis 1987) in analysis/solitary.py."""
+(Su & Mirie 1980) and a plane beach (Synolakis 1987) in theory/solitary.py."""
 
 from __future__ import annotations
 

@@ -9,14 +9,14 @@ import h5py
 import numpy as np
 
 from sphwave.analysis.metrics import celerity, crest, shape_error, trailing_height
-from sphwave.analysis.solitary import (
+from sphwave.scene import SceneError, load_scene
+from sphwave.theory.solitary import (
     first_order,
     first_order_celerity,
     first_order_k,
     grimshaw,
     grimshaw_celerity,
 )
-from sphwave.scene import SceneError, load_scene
 
 
 def gauge_metrics(outdir: str | Path) -> dict:
@@ -25,7 +25,7 @@ def gauge_metrics(outdir: str | Path) -> dict:
     against the first-order and Grimshaw waves (crest aligned, window |t - t_crest| <=
     2 / (k c), where the wave is above 7 % of H)."""
     outdir = Path(outdir)
-    scene, x, t, eta = _gauge_records(outdir)
+    scene, x, t, eta = gauge_records(outdir)
     by_volume = _volume_records(outdir)
     depth = scene.domain.depth
     height = scene.wavemaker.height
@@ -73,7 +73,7 @@ def _volume_records(outdir: Path) -> np.ndarray | None:
         return f["gauges/eta_volume"][:] if "gauges/eta_volume" in f else None
 
 
-def _gauge_records(outdir: Path):
+def gauge_records(outdir: Path):
     """The scene and the gauge records of a run folder, or a SceneError saying what is
     missing."""
     if not outdir.is_dir():

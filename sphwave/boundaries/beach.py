@@ -53,7 +53,7 @@ class SlopingBed(Wall):
 
     def particles(self, lattice) -> list[Particles]:
         dp, depth = lattice.dp, lattice.layers * lattice.dp
-        xs = np.concatenate([lattice.cols, self.length + lattice.outward])
+        xs = np.concatenate([lattice.bed_cols, self.length + lattice.outward])
         top = float(self.profile[:, 1].max())
         zs = np.concatenate([-lattice.outward[::-1], dp * (0.5 + np.arange(int(top / dp) + 1))])
         x, z = np.meshgrid(xs, zs, indexing="ij")

@@ -14,7 +14,7 @@ import numpy as np
 
 from sphwave.particles import FIXED, MOVING, Particles
 from sphwave.runup import Face
-from sphwave.wavemaker import GoringPiston, ImpulsivePiston
+from sphwave.wavemakers import Motion
 
 
 class Wall:
@@ -42,7 +42,7 @@ class FlatBed(Wall):
     name = "bed"
 
     def particles(self, lattice) -> list[Particles]:
-        xs = np.concatenate([lattice.cols, self.length + lattice.outward])
+        xs = np.concatenate([lattice.bed_cols, self.length + lattice.outward])
         return [lattice.solid(xs, -lattice.outward, FIXED)]
 
     def surface(self) -> list[tuple[float, float]]:
@@ -93,7 +93,7 @@ class Piston(Wall):
     the decelerating piston; never reset, the fluid crept into it after the stop
     (docs/method.md)."""
 
-    motion: GoringPiston | ImpulsivePiston | None = None
+    motion: Motion | None = None
     held_at: float | None = None  # the position it is held at (None: it follows its motion)
     # its particles' indices, for the kind array they were found in (a sort makes a new one)
     _moving: tuple = field(default=(None, None), repr=False, compare=False)
@@ -106,7 +106,9 @@ class Piston(Wall):
         return "piston_repulsion" if self.motion is not None else "wall_repulsion"
 
     def particles(self, lattice) -> list[Particles]:
-        zs = np.concatenate([-lattice.outward[::-1], lattice.walls_z])
+        # down through the bed's layers, unless the bed runs on behind it (Lattice.behind)
+        below = -lattice.outward[::-1] if lattice.behind == 0 else np.empty(0)
+        zs = np.concatenate([below, lattice.walls_z])
         return [lattice.solid(-lattice.outward, zs, MOVING)]
 
     @property
@@ -152,7 +154,8 @@ class Piston(Wall):
         """The bed particles within `reach` of its stroke (none without motion)."""
         if self.motion is None:
             return np.zeros(particles.n, dtype=bool)
-        return (particles.kind == FIXED) & (particles.pos[:, 0] < self.stroke + reach)
+        return (particles.kind == FIXED) & (particles.pos[:, 0] < self.stroke + reach)  # (and
+        # all the bed behind x = 0)
 
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 0] < 0.0

@@ -11,10 +11,11 @@ from sphwave.probes import Cloud, energies, piston_force
 class EnergyBudget:
     """Work done by the piston against the fluid, W = int F_x u_p dt, beside the fluid's
     kinetic and potential energy -> /energy. F_x is probes.piston_force; W is accumulated
-    by the trapezoidal rule. Whatever W - (dKE + dPE) is left is dissipated."""
+    by the trapezoidal rule. Whatever W - (dKE + dPE) is left is dissipated. The paddle's
+    displacement X(t) and velocity dX/dt (sphwave/wavemakers/) are recorded beside them."""
 
     UNITS = {"time": "s", "kinetic": "J/m", "potential": "J/m", "piston_work": "J/m",
-             "piston_force": "N/m"}
+             "piston_force": "N/m", "piston_x": "m", "piston_u": "m/s"}
 
     def __init__(self, series: TimeSeriesFile, schedule) -> None:
         self.series = series
@@ -33,7 +34,8 @@ class EnergyBudget:
         self._last = (s.t, power)
         kinetic, potential = energies(p.pos, p.vel, p.mass, p.kind, s.gravity)
         row = {"time": s.t, "kinetic": kinetic, "potential": potential,
-               "piston_work": self.work, "piston_force": force}
+               "piston_work": self.work, "piston_force": force, "piston_x": s.piston_x(),
+               "piston_u": s.piston.velocity(s.t)}
         self.series.append("energy", row, self.UNITS)
 
     def checkpoint_state(self) -> dict:

@@ -448,7 +448,7 @@ def _wave_rung(case: str, big: float, ppd: int, folder: Path, values: dict,
 
 def _runup_metrics(outdir: Path, scene: Scene) -> dict:
     from sphwave.analysis.runup import face_maxima, gauge_maximum, incident_crest
-    from sphwave.analysis.solitary import su_mirie_runup
+    from sphwave.theory.solitary import su_mirie_runup
 
     h, big = scene.domain.depth, scene.wavemaker.height
     wall = face_maxima(outdir).get("end wall", (math.nan, math.nan, math.nan))
@@ -506,7 +506,7 @@ def _beach(outroot: Path) -> list[RunSpec]:
 
 def _beach_metrics(outdir: Path, scene: Scene) -> dict:
     from sphwave.analysis.runup import face_maxima
-    from sphwave.analysis.solitary import synolakis_breaking_runup, synolakis_runup
+    from sphwave.theory.solitary import synolakis_breaking_runup, synolakis_runup
 
     d, big = scene.domain.depth, scene.wavemaker.height
     bed = face_maxima(outdir).get("sloping bed", (math.nan, math.nan, math.nan))

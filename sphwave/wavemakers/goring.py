@@ -1,6 +1,4 @@
-"""Piston wavemakers.
-
-`GoringPiston` (Goring 1978): a piston whose displacement follows the depth-averaged fluid
+"""`GoringPiston` (Goring 1978): a piston whose displacement follows the depth-averaged fluid
 velocity under a solitary wave of permanent form, dX/dt = c eta(X, t) / (h + eta(X, t)). With
 xi = c t - X - lambda (the distance from the crest, which leaves the paddle at t = lambda / c)
 this is dX/dxi = eta(xi) / h exactly, so X is the volume of wave that has passed over h:
@@ -22,7 +20,7 @@ relation garbled (tanh of X(t) itself, k/h in place of k). The theories (eps = H
                                                                        c = sqrt(g (h + H))
     "kdv" (Korteweg & de Vries 1895):       R = eps,  k = sqrt(3 H / (4 h^3)),
                                                                        c = sqrt(g h) (1 + eps / 2)
-    "grimshaw" (Grimshaw 1971's third order as written by Fenton 1972; analysis/solitary.py):
+    "grimshaw" (Grimshaw 1971's third order as written by Fenton 1972; theory/solitary.py):
         eta / h = eps s^2 - 3/4 eps^2 s^2 q^2 + eps^3 (5/8 s^2 q^2 - 101/80 s^4 q^2),  s = sech,
         so R = eps - (3/4 eps^2 + 51/80 eps^3) q^2 + 101/80 eps^3 q^4,
         k h = sqrt(3 eps / 4) (1 - 5/8 eps + 71/128 eps^2),
@@ -39,7 +37,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sphwave.analysis.solitary import grimshaw_celerity, grimshaw_k
+from sphwave.theory.solitary import grimshaw_celerity, grimshaw_k
 
 THEORIES = ("boussinesq", "rayleigh", "kdv", "grimshaw")
 
@@ -53,6 +51,7 @@ class GoringPiston:
     theory: str = "boussinesq"  # THEORIES
     count: int = 1  # waves, one after another
     spacing: float = 0.0  # s between their starts (0: one wave's duration)
+    back = 0.0  # it only moves forward
 
     def __post_init__(self) -> None:
         if self.theory not in THEORIES:
@@ -162,22 +161,3 @@ class GoringPiston:
             eta = self._one_surface(ti)
             u += self.celerity * eta / (self.depth + eta)
         return u
-
-
-@dataclass(frozen=True)
-class ImpulsivePiston:
-    """A piston that starts at full speed with no ramp: u = speed for 0 <= t < duration,
-    then at rest (a hard case: an impulsive start sends a pressure wave through the fluid)."""
-
-    speed: float  # m/s
-    duration: float  # s
-
-    @property
-    def stroke(self) -> float:
-        return self.speed * self.duration
-
-    def position(self, t: float) -> float:
-        return self.speed * min(max(t, 0.0), self.duration)
-
-    def velocity(self, t: float) -> float:
-        return self.speed if 0.0 <= t < self.duration else 0.0
