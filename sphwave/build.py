@@ -47,11 +47,16 @@ def scheme_from_scene(scene: Scene, h: float, c0: float) -> Scheme:
     walls = None
     if ph.boundary == "mdbc":
         walls = ModifiedDBC(scene.fluid.rho0, ph.filter_every, open=ph.wall_surface == "ghost")
-    zone = scene.damping
-    damping = None if zone is None else DampingZone(zone.start, zone.x1(scene.domain.length),
-                                                    zone.strength)
     return Scheme(scene.fluid.gravity, laminar, artificial, diffusion, xsph,
-                  density_filter=dfilter, walls=walls, hydrostatic=hydrostatic, damping=damping)
+                  density_filter=dfilter, walls=walls, hydrostatic=hydrostatic)
+
+
+def damping_of(scene: Scene) -> DampingZone | None:
+    """The scene's damping zone (physics/damping.py), None without a [damping]. It acts
+    after each step, outside the compiled pair loop, so naming it compiles nothing new."""
+    zone = scene.damping
+    return None if zone is None else DampingZone(zone.start, zone.x1(scene.domain.length),
+                                                 zone.strength)
 
 
 BYTES_PER_PARTICLE = 1024  # measured 491-536 B of arrays at the peak (docs/validation_history.md)
@@ -135,4 +140,5 @@ def build_solver(scene: Scene) -> Solver:
     particles, flume, eos = build_geometry(scene)
     scheme = scheme_from_scene(scene, h, eos.c0)._replace(repulsion=repulsion_of(scene, flume))
     return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, scheme,
-                  solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update)
+                  solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update,
+                  damping=damping_of(scene))

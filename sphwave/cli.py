@@ -271,7 +271,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("overrides", nargs="*", help="overrides such as resolution.dp=0.01")
     run.add_argument("--output", "-o", help="output directory (default outputs/<name>)")
     run.add_argument("--end-time", type=float, help="override time.end (s)")
-    run.add_argument("--max-steps", type=int, help="stop after this many steps")
+    run.add_argument("--max-steps", type=int, help="stop after this many steps (and settle, "
+                     "with time.settle, for at most as many)")
     run.add_argument("--quiet", "-q", action="store_true", help="no progress line")
     run.add_argument("--resume", metavar="OUTDIR",
                      help="go on from OUTDIR/checkpoint.h5, bit for bit (no CASE then)")

@@ -55,7 +55,7 @@ def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = No
         if progress:
             watch["progress"] = Progress(WallTimeInterval(1.0), label="settling")
         tau = 4.0 * scene.domain.depth / solver.eos.c0  # the column's lowest sound mode
-        settle(solver, scene.time.settle, tau, watch)
+        settle(solver, scene.time.settle, tau, watch, max_steps)  # --max-steps bounds it too
     sim = Simulation(solver, scene.time.end, max_steps)
     series = TimeSeriesFile(outdir / "timeseries.h5")
     series.attrs.update({"scene": scene.name, "dp": scene.resolution.dp,

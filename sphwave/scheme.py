@@ -2,8 +2,7 @@
 
 `Scheme` holds gravity and one entry per effect (None: not named, compiled out: jit.py): the
 pair effects the loop in forces.py sums, and the periodic ones the solver applies every few
-steps (the density filter, the walls' ghost-node reset), and the damping zone that acts after
-each step. `Solids` holds the boundary
+steps (the density filter, the walls' ghost-node reset). `Solids` holds the boundary
 descriptors the loops need: the thin plate's visibility (None without one) and, per particle
 kind, whether its density is clamped at rho0 from below and whether it takes its density
 from a ghost node (bit k of a mask for kind k). Both are built once per scene (build.py) from
@@ -15,7 +14,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from sphwave.physics.boundary import ModifiedDBC
-from sphwave.physics.damping import DampingZone
 from sphwave.physics.diffusion import FourtakasCorrection, MolteniColagrossi
 from sphwave.physics.filters import MLSFilter, ShepardFilter
 from sphwave.physics.plate import ThinPlate
@@ -36,7 +34,6 @@ class Scheme(NamedTuple):
     density_filter: MLSFilter | ShepardFilter | None = None
     walls: ModifiedDBC | None = None  # None: the seed's dynamic boundary (continuity only)
     hydrostatic: FourtakasCorrection | None = None  # with `diffusion`: Fourtakas et al. 2019
-    damping: DampingZone | None = None  # after each step, not in the pair loop
 
 
 class DensityFloor(NamedTuple):

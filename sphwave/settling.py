@@ -35,14 +35,14 @@ class VelocityDamping:
 
 
 def settle(solver: Solver, duration: float, tau: float,
-           callbacks: dict[str, Scheduled] | None = None) -> int:
-    """Run `duration` seconds of damped settling with the piston held at its start, then
-    set the fluid at rest and the clock to t = 0. `callbacks` (a watchdog, a progress line)
-    run during it. Returns the number of settling steps."""
+           callbacks: dict[str, Scheduled] | None = None, max_steps: int | None = None) -> int:
+    """Run `duration` seconds of damped settling (at most `max_steps` steps) with the piston
+    held at its start, then set the fluid at rest and the clock to t = 0. `callbacks` (a
+    watchdog, a progress line) run during it. Returns the number of settling steps."""
     solver.piston.hold(0.0)  # move_boundaries leaves it at its start
     p = solver.particles
     p.vel[p.kind == MOVING] = 0.0
-    sim = Simulation(solver, duration)
+    sim = Simulation(solver, duration, max_steps)
     sim.callbacks.update(callbacks or {})
     sim.callbacks["damping"] = VelocityDamping(tau)
     try:

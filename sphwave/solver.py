@@ -23,7 +23,7 @@ from sphwave.neighbors import (
 )
 from sphwave.particles import FLUID, Particles
 from sphwave.physics.boundary import ModifiedDBC, surface_density, wall_density
-from sphwave.physics.damping import damp_velocities
+from sphwave.physics.damping import DampingZone, damp_velocities
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
 from sphwave.scheme import Scheme, Solids
@@ -51,6 +51,7 @@ class Solver:
     solids: Solids
     cfl: float
     density_update: str = "verlet"  # or "midpoint", the seed's Eq. 12 (integrate.py)
+    damping: DampingZone | None = None  # velocities relaxed after each step (None: not named)
     skin: float = 0.1  # of h: the pair list's reach beyond the support (neighbors.PairList)
     t: float = 0.0
     steps: int = 0
@@ -193,9 +194,9 @@ class Solver:
         self.move_boundaries(self.t + 0.5 * dt)
         self.rates(visc_rate=False)  # the time step takes it from the rates at n + 1
         self.correct(dt, midpoint)
-        if self.scheme.damping is not None:
+        if self.damping is not None:
             damp_velocities(self.particles.pos, self.particles.vel, self.particles.kind,
-                            self.scheme.damping, dt)
+                            self.damping, dt)
         self.t += dt
         self.steps += 1
         self.dt = dt

@@ -70,6 +70,16 @@ PLATELESS = FLUME  # the flume case has no [plate]
         (["scenes", "--markdown", "-o", "{tmp}/no/such/scenes.md"], "existing folder"),
         (["run", FLUME, "-o", "{tmp}/afile"], "a file is there"),
         (["sweep", FLUME, "wavemaker.height=0.01,0.02", "-o", "{tmp}/afile"], "a file is there"),
+        # issue 35: what a wave train's paddle cannot make, and a zone outside the flume
+        (["run", FLUME, "wavemaker.kind=regular", "wavemaker.period=9", "-o", "{tmp}/r"],
+         "wavemaker.period"),
+        (["run", FLUME, "damping.start=99", "-o", "{tmp}/r"], "damping.start"),
+        (["run", FLUME, "wavemaker.kind=irregular", "wavemaker.height=0", "-o", "{tmp}/r"],
+         "wavemaker.height"),
+        (["run", FLUME, "wavemaker.kind=irregular", "wavemaker.seed=1.5", "-o", "{tmp}/r"],
+         "wavemaker.seed"),
+        (["run", FLUME, "wavemaker.absorption=awas", "-o", "{tmp}/r"], "wavemaker.absorption"),
+        (["waves", "{tmp}"], "not a sphwave run folder"),
     ],
 )
 def test_every_command_refuses_bad_input_with_status_2(tmp_path, capsys, argv, named):

@@ -1,9 +1,10 @@
 """Fuzzing the scene schema through the command line, in-process: 240 scenes built by a seeded
-generator from small legal bases (a flume, a plate, a dam break, a beach) with wrong types,
-out-of-range and extreme-but-legal values, unknown keys, missing sections and random
-overrides. Each must be refused with exit status 2 and one line naming a key, or run 3 steps
-(exit 0, or 3 if the watchdog stops it) and leave outputs their readers open. A traceback
-fails the test, with the case's number to reproduce it (`CASES[k]`)."""
+generator from small legal bases (a flume, a plate, a dam break, a beach, a regular wave
+train into a damping zone) with wrong types, out-of-range and extreme-but-legal values,
+unknown keys, missing sections and random overrides. Each must be refused with exit
+status 2 and one line naming a key, or run 3 steps (exit 0, or 3 if the watchdog stops it)
+and leave outputs their readers open. A traceback fails the test, with the case's number
+to reproduce it (`CASES[k]`)."""
 
 from __future__ import annotations
 
@@ -36,6 +37,10 @@ BASES = {
             "physics": {"viscosity": "artificial", "density_filter": "none", "xsph": 0.0,
                         "density_diffusion": "molteni", "boundary": "dbc"},
             "wavemaker": {"kind": "none"}, "time": {"end": 0.05}},
+    "train": {"name": "fz_train", "domain": {"length": 2.0, "height": 0.4, "depth": 0.2},
+              "resolution": {"dp": 0.05}, "damping": {"start": 1.2, "strength": 10.0},
+              "wavemaker": {"kind": "regular", "height": 0.02, "period": 1.0, "order": 2},
+              "gauges": {"x": [0.5, 1.0]}, "time": {"end": 0.05}},
     "beach": {"name": "fz_beach", "domain": {"length": 3.0, "height": 0.35, "depth": 0.2},
               "bed": {"profile": [[0.0, 0.0], [1.5, 0.0], [3.0, 0.3]]},
               "resolution": {"dp": 0.05}, "wavemaker": {"height": 0.02},

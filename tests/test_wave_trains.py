@@ -78,12 +78,12 @@ def test_the_damping_zone_runs_only_when_named(monkeypatch, named, calls):
                         lambda *a: (count.append(1), real(*a))[1])
     zone = {"damping": {"start": 1.0}} if named else {}
     s = _solver(wavemaker=REGULAR, **zone)
-    assert (s.scheme.damping is not None) == named
+    assert (s.damping is not None) == named
     for _ in range(30):
         s.step()
     assert len(count) == calls
     if named:
-        assert s.scheme.damping == DampingZone(1.0, 2.0, 10.0)  # end 0: the end wall
+        assert s.damping == DampingZone(1.0, 2.0, 10.0)  # end 0: the end wall
 
 
 def test_waves_die_in_the_damping_zone():
@@ -118,3 +118,42 @@ def test_waves_die_in_the_damping_zone():
 def test_the_scene_refuses_what_cannot_be_made(sections, key):
     with pytest.raises(SceneError, match=key.replace(".", r"\.")):
         scene_from_dict({**TANK, **sections})
+
+
+AWAS = {**TANK, "name": "awas", "wavemaker": {**REGULAR, "absorption": "awas"},
+        "gauges": {"x": [0.5, 1.0]}, "time": {"end": 0.6}, "output": {"vtu": False}}
+
+
+def _series(path) -> dict:
+    import h5py
+
+    found = {}
+    with h5py.File(path / "timeseries.h5", "r") as f:
+        f.visititems(lambda n, o: found.__setitem__(n, o[()])
+                     if isinstance(o, h5py.Dataset) else None)
+    return found
+
+
+def test_the_absorbing_paddle_is_corrected_only_when_named_and_resumes_exactly(tmp_path):
+    """`absorption = "awas"` adds the per-step correction (and without it there is none); a
+    run stopped half-way and resumed from its checkpoint, in this process, ends with the same
+    records as the whole run, the paddle's correction included (its state is restored)."""
+    from sphwave.run import make_simulation
+
+    plain = make_simulation(scene_from_dict({**AWAS, "wavemaker": REGULAR}), tmp_path / "p",
+                            progress=False)
+    assert "absorption" not in plain.callbacks
+    scene = scene_from_dict(AWAS)
+    whole = make_simulation(scene, tmp_path / "whole", progress=False)
+    assert "absorption" in whole.callbacks
+    whole.run()
+    half = make_simulation(scene, tmp_path / "half", max_steps=400, progress=False)
+    half.run()
+    assert half.t < 0.6
+    again = make_simulation(scene, tmp_path / "half", progress=False, resume=True)
+    again.run(resumed=True)
+    a, b = _series(tmp_path / "whole"), _series(tmp_path / "half")
+    assert sorted(a) == sorted(b)
+    assert np.abs(a["absorption/du"]).max() > 0.0  # it corrected the paddle
+    for name in a:
+        assert np.array_equal(a[name], b[name], equal_nan=a[name].dtype.kind == "f"), name

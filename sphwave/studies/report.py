@@ -23,6 +23,7 @@ from pathlib import Path
 from sphwave.io.folders import output_folder
 from sphwave.provenance import git_commit
 from sphwave.scene import Scene, SceneError, load_scene
+from sphwave.studies import trains
 from sphwave.studies.executors import run_all
 from sphwave.studies.runs import RunSpec, finished_row
 
@@ -662,6 +663,14 @@ PARTS = {p.name: p for p in (
          "R is the highest water touching the slope (sphwave/runup.py) over the still level; "
          "the law is Synolakis' (1987) non-breaking R/d = 2.831 sqrt(cot beta) (H/d)^1.25 "
          "below H/d = 0.044 and his breaking-wave fit R/d = 1.109 (H/d)^0.582 above."),
+    Part("trains", "Wave trains: regular, absorbed, focused and irregular (cases/regular_wave, "
+         "regular_wall, focused_group, irregular_sea)", "about 5 hours (2 without the finer "
+         "rung)", trains.specs, trains.table,
+         "Mean H is the zero-crossing waves' over the paddle's periods 5-15 as they pass the "
+         "gauge (5-25 against the wall), over the target H; Kr by Mansard & Funke from three "
+         "gauges at the wave's frequency, and the paddle's own reflection |Z_I - Z_target| / "
+         "|Z_R|; the growth is the last third's mean H over the first third's "
+         "(analysis/wavetrain.py; `sphwave waves OUTDIR` prints the same).", trains.figures),
     Part("speed", "Speed: DualSPHysics' solitary wave over a plate, 0.5 s",
          "about 1 minute", _speed, _speed_table,
          "Wall time of the time loop, outputs included, with Numba's cache warm (a first run "
