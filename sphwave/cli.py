@@ -122,6 +122,9 @@ def _gauges(args: argparse.Namespace) -> int:
     return 0
 
 
+IMAGES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp")  # what imageio writes
+
+
 def _render(args: argparse.Namespace) -> int:
     from sphwave.postprocess import load_output
     from sphwave.render import render_movie, render_snapshot
@@ -135,6 +138,9 @@ def _render(args: argparse.Namespace) -> int:
         path = render_movie(args.outdir, args.field, args.output, xlim=xlim)
         print(f"sphwave: movie -> {path}")
         return 0
+    if not args.movie and args.output and Path(args.output).suffix.lower() not in IMAGES:
+        raise SceneError(f"-o {args.output}: an image must end in one of "
+                         f"{', '.join(IMAGES)}")
     times: list[float | None] = [args.time]
     if args.all:
         if args.output:
@@ -190,8 +196,9 @@ def _study(args: argparse.Namespace) -> int:
         return _accuracy(args, scene)
     from sphwave.studies.plate_positions import plate_positions
 
-    if scene.plate is None or scene.wavemaker is None:
-        raise SceneError(f"{args.case}: the study needs a [plate] and a [wavemaker] table")
+    if scene.plate is None or scene.wavemaker is None or scene.gauges is None:
+        raise SceneError(f"{args.case}: the study needs a [plate], a [wavemaker] and a "
+                         "[gauges] table (its plots show the gauges)")
     outroot = Path(args.output) if args.output else Path("outputs") / f"study_{scene.name}"
     rows = plate_positions(scene, outroot, args.positions, not args.quiet, **_where(args))
     print((outroot / "study.md").read_text())

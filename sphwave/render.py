@@ -15,6 +15,7 @@ from sphwave.io.vtu import Snapshot
 from sphwave.particles import FLUID
 from sphwave.postprocess import Output, cloud_for, load_output
 from sphwave.probes import free_surface
+from sphwave.scene import SceneError
 
 FIELDS = {"pressure": ("pressure", "Pa"), "velocity": ("velocity magnitude", "m/s"),
           "density": ("density", "kg/m^3")}
@@ -32,7 +33,8 @@ def _xlim(output: Output, xlim: tuple[float, float] | None) -> tuple[float, floa
     if xlim is not None:
         x0, x1 = sorted(map(float, xlim))
         if x1 - x0 < output.flume.dp:
-            raise ValueError(f"xlim = {xlim}: the range must span at least dp")
+            raise SceneError(f"--xlim {x0:g} {x1:g}: the range must span at least the run's "
+                             f"spacing dp = {output.flume.dp:g} m")
         return x0, x1
     reach = output.flume.layers * output.flume.dp
     return -reach, output.flume.length + reach
@@ -125,7 +127,7 @@ def render_movie(outdir: str | Path, field: str = "pressure", path: str | Path |
     output = load_output(outdir)
     path = Path(path) if path else output.directory / "images" / f"{field}.mp4"
     if path.suffix.lower() not in (".mp4", ".gif"):
-        raise ValueError(f"{path}: a movie must be .mp4 or .gif")
+        raise SceneError(f"-o {path}: a movie must be .mp4 or .gif")
     try:
         import imageio_ffmpeg  # noqa: F401
     except ImportError:

@@ -114,9 +114,10 @@ def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterru
     read_pvd(tmp_path / "particles.pvd")
     # resumed for a few steps only, then resumed again to the end
     sphwave("run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37))
-    again = sphwave("run", "--resume", str(tmp_path), "-q")
+    sphwave("run", "--resume", str(tmp_path), "-q")
     assert_same_run(uninterrupted, tmp_path)
-    assert "resumed at t =" in again.stderr
+    with h5py.File(tmp_path / "timeseries.h5", "r") as f:  # the last run began where the
+        assert int(f.attrs["resumed_from_step"]) == stopped + 37  # one before it stopped
 
 
 def test_a_resumed_runs_wall_time_counts_the_stepping_before_its_resume(tmp_path):

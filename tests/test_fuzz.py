@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import random
+import re
 from dataclasses import fields
 
 import h5py
@@ -132,16 +133,19 @@ def test_every_scene_is_refused_clearly_or_runs(k, tmp_path, capsys):
     except (TypeError, ValueError):  # NaN and the like: written by hand, as a user would
         path.write_text(_by_hand(scene))
     out = tmp_path / "out"
-    status = main(["run", str(path), *overrides, "--max-steps", "3", "-q", "-o", str(out)])
+    try:
+        status = main(["run", str(path), *overrides, "--max-steps", "3", "-q", "-o", str(out)])
+    except Exception as exc:  # in-process, a traceback is an exception that escaped main
+        pytest.fail(f"CASES[{k}] raised {type(exc).__name__}: {exc}")
     err = capsys.readouterr().err.strip().splitlines()
-    assert "Traceback" not in "\n".join(err)
     if status == 2:
         assert len([line for line in err if line.startswith("sphwave: error:")]) == 1, err
         line = err[-1]
         assert line.startswith("sphwave: error:"), err
+        # the line names the offending key itself (a section.key, or the unknown key's name)
         keys = [f"{s}.{key}" for s, ks in schema().items() for key in ks]
-        assert (any(key in line for key in keys) or "unknown key" in line
-                or "scene" in line or "must be a table" in line or str(path) in line), line
+        assert any(key in line for key in keys) or re.search(r"unknown key '\w+\.\w+'", line), \
+            (k, line)
         return
     assert status in (0, 3), (status, err)
     with h5py.File(out / "timeseries.h5", "r") as f:  # a watchdog stop at t = 0 leaves

@@ -88,7 +88,7 @@ def _on_dask(specs: Sequence[RunSpec], workers: int | None, scheduler: str | Non
                          'pip install "sphwave[cluster]"') from None
     if scheduler is not None:
         cluster = None
-        client = Client(scheduler)
+        client = _connect(Client, scheduler)
     else:
         # one thread per Dask worker process, cores / N Numba threads inside each run
         threads = threads or max(1, (os.cpu_count() or 1) // workers)
@@ -112,6 +112,19 @@ def _on_dask(specs: Sequence[RunSpec], workers: int | None, scheduler: str | Non
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+CONNECT_TIMEOUT = 10.0  # s a scheduler has to answer
+
+
+def _connect(client_class, address: str):
+    """A client of the scheduler at `address`, or a SceneError naming it."""
+    try:
+        return client_class(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError, TypeError) as err:
+        raise SceneError(f"--scheduler {address}: no Dask scheduler answered there within "
+                         f"{CONNECT_TIMEOUT:g} s ({type(err).__name__}: {err}); give the "
+                         "address it prints, e.g. tcp://host:8786") from None
 
 
 def _key(i: int, spec: RunSpec) -> str:

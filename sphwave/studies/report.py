@@ -15,7 +15,7 @@ import math
 import os
 import platform
 import time
-from collections import Counter
+from collections import Counter, defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -724,12 +724,16 @@ def section(part: Part, specs: list[RunSpec], rows: list[dict | None], commit: s
     if not done:
         return out + [f"Not run on this commit: `sphwave report OUTROOT --only {part.name}` "
                       f"({part.cost} on 2 cores).", ""]
-    out += part.table(done)
+    # a run whose metrics failed has only the standard columns: its cells read nan
+    filled = [defaultdict(lambda: math.nan, r) for r in done]
+    out += part.table(filled)
+    failed = [r for r in done if "metrics:" in str(r.get("message", ""))]
+    out += [f"- metrics failed: {r.get('message', '')}" for r in failed]
     if part.note:
         out += ["", part.note]
     if part.figures is not None and figures is not None and len(done) == len(specs):
         figures.mkdir(parents=True, exist_ok=True)
-        for path, caption in part.figures(specs, done, figures):
+        for path, caption in part.figures(specs, filled, figures):
             out += ["", f"![{caption}](figures/{path.name})"]
     others = sorted({c for s in specs if (c := run_commit(s.outdir)) and c != commit})
     if others or len(done) < len(specs):

@@ -77,6 +77,10 @@ def run_one(spec: RunSpec, threads: int | None = None) -> dict:
     if row is not None:
         return row
     if threads is not None:
+        most = numba.config.NUMBA_NUM_THREADS
+        if not 1 <= threads <= most:  # on a remote worker, its own count
+            raise SceneError(f"--threads = {threads}: must be between 1 and {most} on the "
+                             f"machine that runs {spec.outdir.name} ({socket.gethostname()})")
         numba.set_num_threads(threads)
     spec.outdir.mkdir(parents=True, exist_ok=True)
     with open(spec.outdir / LOG, "a", buffering=1) as log, \

@@ -127,6 +127,8 @@ def sweep(case: str | Path, axes: dict[str, list[str]], outroot: Path, zip_lists
           scheduler: str | None = None, threads: int | None = None) -> list[dict]:
     """Run the sweep (executors.run_all) and write sweep.{csv,md,json} and sweep.png."""
     specs = sweep_specs(case, axes, outroot, zip_lists)
+    if plot is not None:  # refused before any run, not after all of them
+        _check_plottable(plot, [s.scene for s in specs])
     output_folder(outroot)
     rows = run_all(specs, workers, scheduler, progress, threads)
     keys = list(axes)
@@ -145,6 +147,31 @@ def sweep(case: str | Path, axes: dict[str, list[str]], outroot: Path, zip_lists
                              f"{', '.join(metrics)}")
         plot_sweep(rows, keys, chosen, outroot / "sweep.png")
     return rows
+
+
+SENSOR_METRIC = re.compile(r"^(peak|peak_T|peak_mean|peak_mean_T|arrival_T)_[xz][-+.\de]+$")
+
+
+def metric_names(scene: Scene) -> list[str]:
+    """The columns `sweep_metrics` makes for `scene` (the sensors' are SENSOR_METRIC)."""
+    names = []
+    if scene.gauges is not None and scene.wavemaker is not None:
+        for x in scene.gauges.x:
+            names += [f"{k}_x{x:g}" for k in ("crest_over_H", "crest_time", "trailing_over_H",
+                                              "crest_volume_over_H")]
+        names += ["celerity", "celerity_error", "celerity_error_vs_measured_height"]
+    if scene.plate is not None and scene.wavemaker is not None:
+        names += ["peak_force_N_per_m", "peak_pressure_Pa"]
+    return names
+
+
+def _check_plottable(metric: str, scenes: list[Scene]) -> None:
+    names = list(dict.fromkeys(n for s in scenes for n in metric_names(s)))
+    sensors = any(s.probes is not None for s in scenes)
+    if metric in names or (sensors and SENSOR_METRIC.match(metric)):
+        return
+    have = ", ".join(names) + (", the sensors' peak_*" if sensors else "") or "none"
+    raise SceneError(f"sweep --plot {metric}: not a metric of this sweep; it has {have}")
 
 
 def plot_sweep(rows: list[dict], keys: list[str], metric: str, path: Path) -> None:
