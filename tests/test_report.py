@@ -1,6 +1,8 @@
 """`sphwave report`: runs its parts, reuses finished runs, and names one commit or says
 which runs are from another."""
 
+from pathlib import Path
+
 import pytest
 
 from sphwave.cli import main
@@ -123,3 +125,19 @@ def test_the_ladder_gives_a_limit_only_for_a_positive_order():
     text = "\n".join(_ladder_table(rows([1.0, 1.01, 1.05])))
     assert "x = 2 m: order -2.00, the differences do not shrink" in text and "limit" not in \
         text.split("by the kernel sum")[1].split("\n")[0]
+
+
+def test_a_run_whose_metrics_failed_gets_nan_cells_not_a_keyerror():
+    """Issue 37: the tables read their metric columns by key; a row whose metrics failed
+    (only the standard columns and a message) read a KeyError. Now every part's table
+    takes it, its cells read nan, and the section says which metrics failed."""
+    from sphwave.studies.report import section
+
+    row = {"status": "ok", "message": "metrics: no crest yet", "particles": 10, "steps": 3,
+           "t_end": 0.1, "wall_s": 1.0, "ppd": 10, "position": "B", "H_over_h": 0.2,
+           "H_over_d": 0.2, "theory": "grimshaw", "case": "x", "run": "regular_o2",
+           "kind": "regular", "dp": 0.01}
+    for part in PARTS.values():
+        specs = [RunSpec(scene_from_dict({}), Path("/nonexistent"), {})]
+        text = "\n".join(section(part, specs, [dict(row)], "abc"))
+        assert "metrics failed: metrics: no crest yet" in text, part.name

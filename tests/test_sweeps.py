@@ -179,3 +179,25 @@ def test_the_plot_takes_a_fixed_override_whose_value_is_a_list(tmp_path):
     path = tmp_path / "sweep.png"
     plot_sweep(rows, ["wavemaker.height", "gauges.x"], "crest", path)
     assert path.stat().st_size > 1000
+
+
+def test_the_plot_metric_is_checked_before_the_runs_against_what_they_make(tmp_path, capsys):
+    """Issue 37: an unknown --plot metric is refused before the first run (no folder made);
+    and `metric_names`, which refuses it, lists exactly the metric columns a sweep makes."""
+    from sphwave.cli import main
+    from sphwave.scene import load_scene
+    from sphwave.studies.sweep import metric_names
+
+    case = tmp_path / "plate.toml"
+    case.write_text(TINY_PLATE.replace("end = 0.5", "end = 0.2"))
+    out = tmp_path / "sw"
+    assert main(["sweep", str(case), "wavemaker.height=0.02,0.03", "--plot", "crest_x0.8",
+                 "-q", "-o", str(out)]) == 2
+    assert "sweep --plot crest_x0.8" in capsys.readouterr().err and not out.exists()
+    assert main(["sweep", str(case), "wavemaker.height=0.02,0.03", "--plot",
+                 "peak_force_N_per_m", "-q", "-o", str(out)]) == 0
+    rows = json.loads((out / "sweep.json").read_text())
+    standard = {"wavemaker.height", "status", "message", "particles", "steps", "t_end",
+                "wall_s"}
+    made = {k for r in rows for k in r} - standard
+    assert made == set(metric_names(load_scene(case)))

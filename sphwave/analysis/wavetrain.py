@@ -143,7 +143,8 @@ def _reflection(outdir, scene, x, t, eta, trio, cg, period, first, last) -> dict
     """Mansard & Funke from three gauges: for a regular wave at its frequency alone (the
     amplitudes fitted by least squares over the window), with the paddle's own reflection
     Kr_paddle = |Z_I - Z_target| / |Z_R|, what the rightward wave holds beyond the target
-    per unit of the leftward wave that reached the paddle; else over 0.5-1.5 fp."""
+    per unit of the leftward wave that reached the paddle (without a damping zone: with one,
+    next to nothing comes back); else over 0.5-1.5 fp."""
     depth, g = scene.domain.depth, scene.fluid.gravity
     if len(set(trio)) < 3:
         raise SceneError(f"--reflection {' '.join(f'{v:g}' for v in trio)}: three distinct "
@@ -165,12 +166,14 @@ def _reflection(outdir, scene, x, t, eta, trio, cg, period, first, last) -> dict
         omega = 2.0 * math.pi / period
         b = np.array([complex_amplitude(t[m], eta[m, c], omega) for c in cols])
         zi, zr = split(b, xs, wavenumber(omega, depth, g))
+        out |= {"kr": abs(zr) / abs(zi), "incident_height": 2.0 * abs(zi),
+                "reflected_height": 2.0 * abs(zr)}
+        if scene.damping is not None:  # nothing comes back to the paddle to reflect
+            return out
         motion = piston_motion(scene)
         train = getattr(motion, "target", motion)
         zt = complex_amplitude(t[m], [train.surface(trio[0], s, depth, g) for s in t[m]], omega)
-        return out | {"kr": abs(zr) / abs(zi), "incident_height": 2.0 * abs(zi),
-                      "reflected_height": 2.0 * abs(zr), "target_height": 2.0 * abs(zt),
-                      "kr_paddle": abs(zi - zt) / abs(zr)}
+        return out | {"target_height": 2.0 * abs(zt), "kr_paddle": abs(zi - zt) / abs(zr)}
     r = mansard_funke(t[m], eta[m][:, cols].T, np.array(trio), depth,
                       (0.5 / period, 1.5 / period), g)
     peak = int(np.argmax(abs(r.incident)))

@@ -84,7 +84,9 @@ def table(rows: list[dict]) -> list[str]:
                                  f"{r.get('H_1L', math.nan):.4f}",
                                  f"{r.get('H_3L', math.nan):.4f}",
                                  f"{r.get('kr', math.nan):.3f}",
-                                 f"{r.get('kr_paddle', math.nan):.3f}",
+                                 # nothing comes back to a paddle behind a damping zone
+                                 f"{r.get('kr_paddle', math.nan):.3f}"
+                                 if r["run"].startswith("wall") else "-",
                                  f"{r.get('a2_mean', math.nan):.2e}, "
                                  f"{r.get('a2_stokes', math.nan):.2e}",
                                  _pct(r.get("a2_spread", math.nan)),
