@@ -22,7 +22,12 @@ SHORTER = {  # what makes each subcommand take seconds instead of minutes
     "sweep": ["time.end=0.004", "output.interval=0.002"],
     "study": ["time.end=0.004", "output.interval=0.002"],
     "bench": ["--steps", "3", "--dp", "0.04"],
+    # one paddle period as it passes each gauge (the run below ends at 5.5 s)
+    "waves": ["--periods", "0", "1"],
 }
+# a case's own shortening, after the subcommand's: the regular wave at 6 particles per
+# depth to 5.5 s (1,008 fluid particles, seconds), when its wave reaches 4.47 m at 3.85 s
+SHORTER_CASE = {"regular_wave": ["resolution.dp=0.05", "time.end=5.5", "output.interval=1"]}
 
 
 def readme_commands() -> list[list[str]]:
@@ -48,7 +53,8 @@ def test_every_readme_command_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("PYVISTA_OFF_SCREEN", "true")
     for args in readme_commands():
-        extra = SHORTER.get(args[0], [])
+        extra = SHORTER.get(args[0], []) + [w for case, more in SHORTER_CASE.items()
+                                             if any(case in a for a in args) for w in more]
         code = main([*args, *extra])
         out = capsys.readouterr()
         assert code == 0, f"sphwave {shlex.join(args)} -> {code}\n{out.err[-2000:]}"

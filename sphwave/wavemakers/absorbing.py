@@ -29,6 +29,7 @@ from sphwave.wavemakers.harmonic import HarmonicPiston
 
 LEAK_PERIODS = 10.0  # tau, in periods: dX's leak back to the mean position
 MEAN_PERIODS = 4.0  # tau_m, in periods: the running mean taken off eta_R
+REACH = 2.0  # the correction's largest displacement, in the target's travel
 
 
 @dataclass
@@ -50,9 +51,11 @@ class AbsorbingPiston:
 
     @property
     def reach(self) -> float:
-        """The most the correction may move the paddle either way: the target's own travel
-        (a wave reflected whole asks that much)."""
-        return max(self.target.stroke, self.target.back)
+        """The most the correction may move the paddle either way: twice the target's own
+        travel (a wave reflected whole asks that much, and a standing wave that has begun to
+        grow more: held at once the target's travel, the correction saturated against a
+        wall, docs/notebook.md)."""
+        return REACH * max(self.target.stroke, self.target.back)
 
     @property
     def stroke(self) -> float:
