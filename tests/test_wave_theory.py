@@ -136,7 +136,8 @@ def test_regular_paddle_ramps_from_rest_and_velocity_is_dx_dt():
     k = wavenumber(2 * math.pi / 1.26, 0.3, G)
     half = 0.06 / (2 * piston_transfer(k * 0.3))
     ts = np.linspace(10.0, 11.26, 2001)
-    x1 = np.array([regular_piston(0.06, 1.26, 0.3, G, order=1).position(s) for s in ts])
+    first = regular_piston(0.06, 1.26, 0.3, G, order=1)
+    x1 = np.array([first.position(s) for s in ts])
     assert x1.max() == pytest.approx(half, rel=1e-5)
     assert p.back > 0.9 * half and p.stroke > 0.9 * half
 
