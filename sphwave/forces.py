@@ -31,7 +31,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from sphwave.jit import FASTMATH, pair_term
+from sphwave.jit import FASTMATH, pair_term, parallel_loop
 from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
 from sphwave.neighbors import PairList
 from sphwave.particles import FLUID
@@ -96,7 +96,7 @@ def compute_rates(pos, vel, rho, press, mass, kind, pairs: PairList, kern: Kerne
                solids.plate, out.acc, out.drho, out.xsph, out.visc_rate if visc_rate else None)
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+@parallel_loop(fastmath=FASTMATH, error_model="numpy")
 def _pack(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_rho2, m, vol,
           fluid, rep, zone_, seen):
     for i in prange(pos.shape[0]):
@@ -115,7 +115,7 @@ def _pack(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_r
             seen[i] = seen_from(plate, x[i], z[i], kind[i])
 
 
-@njit(cache=True, parallel=True, fastmath=FASTMATH, error_model="numpy")
+@parallel_loop(fastmath=FASTMATH, error_model="numpy")
 def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
                kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
                repulsion, plate, acc, drho, xsph_vel, visc_rate):

@@ -37,6 +37,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from sphwave.jit import parallel_loop
 from sphwave.particles import FLUID
 from sphwave.scheme import DensityFloor
 
@@ -50,7 +51,7 @@ def _advanced(rho_from, rate, step, kind, floor):
     return rho
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos_n, vel_n,
               rho_n):
     """Keep r, v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
@@ -66,7 +67,7 @@ def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos
                 vel[i, d] += half * acc[i, d]
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos_n, vel_n,
               rho_n, midpoint):
     """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2; the
@@ -81,7 +82,7 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos
                 pos[i, d] = pos_n[i, d] + half * (vel_n[i, d] + vel[i, d]) + dt * xsph[i, d]
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def close_density(rho, kind, drho, dt, floor: DensityFloor):
     """The Verlet density update's second half, rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}."""
     half = 0.5 * dt
@@ -89,7 +90,7 @@ def close_density(rho, kind, drho, dt, floor: DensityFloor):
         rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def stable_dt(acc, visc_rate, kind, h, c0, cfl):
     """Monaghan & Kos (1999) time step over all particles (force term over fluid only)."""
     n = acc.shape[0]

@@ -16,6 +16,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
+from sphwave.jit import parallel_loop
+
 
 class CellGrid(NamedTuple):
     x0: float
@@ -103,7 +105,7 @@ class PairList(NamedTuple):
     nbr: np.ndarray  # int32
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def build_pairs(pos: np.ndarray, fluid: np.ndarray, nbrs: Neighbours, reach: float) -> PairList:
     """The pair list of sorted particles: for a fluid particle every other particle within
     `reach`, for a boundary particle the fluid ones (boundaries take density from the fluid
@@ -140,7 +142,7 @@ def _partners(a, pos, fluid, nbrs, reach2, out, at):
     return k
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def moved_beyond(pos: np.ndarray, since: np.ndarray, distance: float) -> bool:
     """Whether any particle is further than `distance` from where it was (`since`)."""
     d2 = distance * distance

@@ -1,5 +1,6 @@
 import os
 
+import h5py
 import numpy as np
 
 from sphwave.particles import FLUID
@@ -18,3 +19,12 @@ class SpeedLog:
         p = sim.solver.particles
         f = p.kind == FLUID
         self.out.append((sim.t, float(np.sqrt((p.vel[f] ** 2).sum(axis=1)).max())))
+
+
+def h5_datasets(path) -> dict[str, np.ndarray]:
+    """Every dataset of an HDF5 file by its path inside the file."""
+    found = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: found.__setitem__(n, o[()])
+                     if isinstance(o, h5py.Dataset) else None)
+    return found

@@ -2,11 +2,9 @@
 from its checkpoint ends exactly as the uninterrupted run, in every particle array and every
 time-series dataset; a resumed run resumed again too.
 
-Every run here is its own process, after a warm-up process has filled Numba's cache: a
-function compiled fresh and the same function loaded from the cache can differ in the last
-bit (the first accelerations of this scene by 1 ulp, 9e-16 m/s^2: docs/notebook.md), so the
-runs compared must all run the cached code, as a run and its resume do after the first run
-of an installation."""
+Every run here is its own process. A fresh compile and the cache give the same bits, since
+every process loads the parallel loops from Numba's cache (sphwave/jit.py; tested in
+test_compiled_once.py), so no warm-up run is needed."""
 
 from __future__ import annotations
 
@@ -20,6 +18,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
+from conftest import h5_datasets
 
 from sphwave.cli import main
 from sphwave.io.vtu import read_pvd, read_vtu
@@ -39,23 +38,13 @@ def sphwave(*args: str, check: bool = True) -> subprocess.CompletedProcess:
 
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory):
-    sphwave("run", *CASE, "-q", "--max-steps", "45", "-o",  # every kernel compiled, cached
-            str(tmp_path_factory.mktemp("warm")))
     out = tmp_path_factory.mktemp("whole")
     sphwave("run", *CASE, "-q", "-o", str(out))
     return out
 
 
-def datasets(path: Path) -> dict[str, np.ndarray]:
-    found = {}
-    with h5py.File(path, "r") as f:
-        f.visititems(lambda n, o: found.__setitem__(n, o[()])
-                     if isinstance(o, h5py.Dataset) else None)
-    return found
-
-
 def assert_same_run(a: Path, b: Path) -> None:
-    da, db = datasets(a / "timeseries.h5"), datasets(b / "timeseries.h5")
+    da, db = h5_datasets(a / "timeseries.h5"), h5_datasets(b / "timeseries.h5")
     assert sorted(da) == sorted(db)
     for name in da:
         assert np.array_equal(da[name], db[name]), name
@@ -110,7 +99,7 @@ def test_interrupted_run_stops_cleanly_and_a_resumed_run_resumes_again(uninterru
     with h5py.File(tmp_path / "checkpoint.h5", "r") as f:
         stopped = int(f.attrs["steps"])
     assert 40 <= stopped < 480
-    datasets(tmp_path / "timeseries.h5")  # the outputs so far open in their readers
+    h5_datasets(tmp_path / "timeseries.h5")  # the outputs so far open in their readers
     read_pvd(tmp_path / "particles.pvd")
     # resumed for a few steps only, then resumed again to the end
     sphwave("run", "--resume", str(tmp_path), "-q", "--max-steps", str(stopped + 37))

@@ -119,7 +119,10 @@ def test_no_particle_crosses_the_still_plate(still_b):
     assert inside_plate(sim) == 0
 
 
-@pytest.mark.parametrize("position", ["A", "B", "C", "D"])
+# A (on the bed: no fluid below, nothing to cross) and B (deepest, its still water checked
+# by still_b) in the slow tier; C and D, the plates the crest nearly or fully reaches, here
+@pytest.mark.parametrize("position", [pytest.param("A", marks=pytest.mark.slow),
+                                      pytest.param("B", marks=pytest.mark.slow), "C", "D"])
 def test_wave_over_plate_no_crossing_mass_exact(tmp_path, position):
     """The seed's wave over a 1 m plate at each position, 4 s (the crest crosses it): no
     particle's path goes through the plate at any step, its ends included."""
@@ -150,7 +153,8 @@ def no_plate_noise(tmp_path_factory):
     return still_max_speed(None, tmp_path_factory.mktemp("noplate"))
 
 
-@pytest.mark.parametrize("position", ["B", "C", "D"])
+# B in the slow tier: the quietest (1.02) and the one the still_b tests watch already
+@pytest.mark.parametrize("position", [pytest.param("B", marks=pytest.mark.slow), "C", "D"])
 def test_still_water_with_plate_is_as_quiet_as_without(tmp_path, position, no_plate_noise):
     """The plate adds no currents of its own. The tank without a plate has particle-scale
     noise of 0.90 % of sqrt(g h) in this window (the lattice relaxing); measured with the

@@ -2,7 +2,7 @@
 fresh folder. The long ones are cut short the way a user would try them: `run` at a coarse
 spacing and to 6.5 s, studies and sweeps with a tiny `time.end`, the bench with few steps; the
 commands that read a run's outputs (render, gauges, validate) run unchanged on what the
-commands before them wrote."""
+commands before them wrote, and a run whose folder no later command names only starts."""
 
 import re
 import shlex
@@ -19,6 +19,8 @@ SHORTER = {  # what makes each subcommand take seconds instead of minutes
     # that `validate` has a wave to compare (at 5 ppd the fluid under the plate sinks into the
     # bed and the watchdog stops the run); about 30 s a run
     "run": ["resolution.dp=0.025", "time.end=6.5", "output.interval=0.5"],
+    # a run no later command reads: that it starts and writes its files is all there is
+    "run, unread": ["resolution.dp=0.025", "time.end=0.2", "output.interval=0.1"],
     "sweep": ["time.end=0.004", "output.interval=0.002"],
     "study": ["time.end=0.004", "output.interval=0.002"],
     "bench": ["--steps", "3", "--dp", "0.04"],
@@ -49,12 +51,24 @@ def test_the_readme_has_the_tour():
     assert {"run", "render", "gauges", "validate", "sweep", "study"} <= set(names)
 
 
+def output_read_later(commands: list[list[str]], i: int) -> bool:
+    """Whether a command after the i-th names the folder the i-th writes (its -o, or the
+    default outputs/<case name>)."""
+    args = commands[i]
+    out = args[args.index("-o") + 1] if "-o" in args else f"outputs/{Path(args[1]).stem}"
+    return any(out in word for later in commands[i + 1:] for word in later)
+
+
 def test_every_readme_command_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("PYVISTA_OFF_SCREEN", "true")
-    for args in readme_commands():
-        extra = SHORTER.get(args[0], []) + [w for case, more in SHORTER_CASE.items()
-                                             if any(case in a for a in args) for w in more]
+    commands = readme_commands()
+    for i, args in enumerate(commands):
+        kind = args[0]
+        if kind == "run" and not output_read_later(commands, i):
+            kind = "run, unread"
+        extra = SHORTER.get(kind, []) + [w for case, more in SHORTER_CASE.items()
+                                         if any(case in a for a in args) for w in more]
         code = main([*args, *extra])
         out = capsys.readouterr()
         assert code == 0, f"sphwave {shlex.join(args)} -> {code}\n{out.err[-2000:]}"

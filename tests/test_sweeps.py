@@ -1,10 +1,8 @@
 """Studies and sweeps on Dask: the same table wherever the runs ran, a killed worker's run
 retried, an interrupted sweep resumed without running its finished runs again.
 
-The runs whose tables are compared run in processes that load the compiled kernels from
-Numba's cache (a warm-up run fills it first): a fresh compile of the parallel pair loop can
-differ from its cached copy in the last bit (numba/numba#10617, docs/notebook.md), and a
-table made partly in this test process and partly in workers would show it.
+Tables made in this test process and in workers are equal to the last bit because every
+process loads the parallel loops from Numba's cache (sphwave/jit.py, test_compiled_once.py).
 """
 
 import json
@@ -48,7 +46,6 @@ def plate_case(tmp_path_factory):
     root = tmp_path_factory.mktemp("dask")
     case = root / "plate.toml"
     case.write_text(TINY_PLATE)
-    sphwave("run", case, "--max-steps", "20", "-q", "-o", root / "warm")  # fills the cache
     return case
 
 
@@ -112,7 +109,6 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path):
     second goes on from its checkpoint, and the table equals an uninterrupted sweep's."""
     case = tmp_path / "flume.toml"
     case.write_text(TINY_FLUME)
-    sphwave("run", case, "--max-steps", "20", "-q", "-o", tmp_path / "warm")
     axis = "wavemaker.height=0.02,0.025,0.03"
     out = tmp_path / "sweep"
     env = {**os.environ, "NUMBA_NUM_THREADS": "2"}

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import h5_datasets
 
 from sphwave.build import build_solver
 from sphwave.particles import FIXED, FLUID, MOVING
@@ -124,15 +125,6 @@ AWAS = {**TANK, "name": "awas", "wavemaker": {**REGULAR, "absorption": "awas"},
         "gauges": {"x": [0.5, 1.0]}, "time": {"end": 0.6}, "output": {"vtu": False}}
 
 
-def _series(path) -> dict:
-    import h5py
-
-    found = {}
-    with h5py.File(path / "timeseries.h5", "r") as f:
-        f.visititems(lambda n, o: found.__setitem__(n, o[()])
-                     if isinstance(o, h5py.Dataset) else None)
-    return found
-
 
 def test_the_absorbing_paddle_is_corrected_only_when_named_and_resumes_exactly(tmp_path):
     """`absorption = "awas"` adds the per-step correction (and without it there is none); a
@@ -152,7 +144,7 @@ def test_the_absorbing_paddle_is_corrected_only_when_named_and_resumes_exactly(t
     assert half.t < 0.6
     again = make_simulation(scene, tmp_path / "half", progress=False, resume=True)
     again.run(resumed=True)
-    a, b = _series(tmp_path / "whole"), _series(tmp_path / "half")
+    a, b = (h5_datasets(tmp_path / run / "timeseries.h5") for run in ("whole", "half"))
     assert sorted(a) == sorted(b)
     assert np.abs(a["absorption/du"]).max() > 0.0  # it corrected the paddle
     for name in a:

@@ -56,7 +56,11 @@ def plot_plate_study(outroot: Path, positions: list[str]) -> list[Path]:
             if d["gauges/eta"].shape[1] > j:
                 ax.plot(d["gauges/time"], d["gauges/eta"][:, j], label=pos)
         ax.set(xlabel="t (s)", ylabel=r"$\eta$ (m)", title=f"free surface at gauge {name}")
-        ax.legend()
+        if ax.lines:
+            ax.legend()
+        else:  # the scene has fewer than j + 1 gauges
+            ax.text(0.5, 0.5, f"these runs have no gauge {name}", ha="center",
+                    transform=ax.transAxes)
         fig.tight_layout()
         paths.append(outroot / f"eta_gauge_{name}.png")
         fig.savefig(paths[-1], dpi=120)

@@ -64,6 +64,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
+from sphwave.jit import parallel_loop
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import CellGrid, cell_index, column_range
 from sphwave.particles import FLUID, GHOST_RAISE, NO_GHOST
@@ -120,7 +121,7 @@ def _open_value(m, rho0):
     return max(rho0 + m[6] - rho0 * m[0], rho0)
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def wall_density(pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel,
                  plate, ghosted: int, mdbc: ModifiedDBC, out, near):
     """Into `out` (a copy of rho on entry), the density of every particle of a ghosted kind
@@ -147,7 +148,7 @@ def wall_density(pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid
         out[a] = max(value, rho[a]) if ghost[a] == GHOST_RAISE else value
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def surface_density(walls, pos, mirror, rho, mass, kind, cell_start, grid: CellGrid,
                     kern: Kernel, plate, mdbc: ModifiedDBC, out):
     """Into `out` (a copy of rho on entry), the open value of each wall in `walls` (indices,

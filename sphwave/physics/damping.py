@@ -15,8 +15,9 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from sphwave.jit import parallel_loop
 from sphwave.particles import FLUID
 
 
@@ -26,7 +27,7 @@ class DampingZone(NamedTuple):
     beta: float  # the relaxation rate at x1 (1/s)
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def damp_velocities(pos: np.ndarray, vel: np.ndarray, kind: np.ndarray, zone: DampingZone,
                     dt: float) -> None:
     """v <- v exp(-beta f(x) dt) for the fluid in the zone (f = 1 beyond x1)."""

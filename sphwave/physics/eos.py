@@ -17,7 +17,9 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
+
+from sphwave.jit import parallel_loop
 
 
 class TaitEOS(NamedTuple):
@@ -40,7 +42,7 @@ class TaitEOS(NamedTuple):
         return self.b / self.rho0 * ((r ** g1 - 1.0) / g1 + 1.0 / r - 1.0)
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def tait_pressure(eos: TaitEOS, rho: np.ndarray, out: np.ndarray) -> None:
     b = eos.c0 * eos.c0 * eos.rho0 / eos.gamma
     inv = 1.0 / eos.rho0

@@ -13,8 +13,9 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
+from sphwave.jit import parallel_loop
 from sphwave.kernels import Kernel, kernel_w
 from sphwave.neighbors import Neighbours, column_range
 from sphwave.particles import FLUID
@@ -30,7 +31,7 @@ class ShepardFilter(NamedTuple):
     every: int
 
 
-@njit(cache=True, parallel=True)
+@parallel_loop()
 def filter_density(pos, rho, mass, kind, nbrs: Neighbours, kern: Kernel, mls: bool, plate,
                    out):
     """Filtered density of every fluid particle into `out` (boundaries copied)."""
