@@ -46,8 +46,14 @@ class HarmonicPiston:
     free: int = -1  # the first `free` components make free waves (-1: all; 1 with Madsen's)
     bound: float = 0.0  # the bound second harmonic of the first component's wave (Stokes), m
     _bounds: tuple[float, float] = field(default=(0.0, 0.0), repr=False, compare=False)
+    # omega, e and phi as arrays, made once (position and velocity run every step)
+    _arrays: tuple = field(default=(), repr=False, compare=False)
+    # the free waves' (omega, k, m1 e, phi) for each (depth, gravity) `surface` was asked for
+    _free_waves: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "_arrays", tuple(np.asarray(v, dtype=float) for v in (
+            self.omega, self.amplitude, self.phase)))
         object.__setattr__(self, "_bounds", self._sampled_bounds())
 
     def _ramp(self, t: float) -> tuple[float, float]:
@@ -63,7 +69,7 @@ class HarmonicPiston:
             math.pi * s / tr)
 
     def _sums(self, t: float) -> tuple[float, float]:
-        w, e, ph = (np.asarray(v) for v in (self.omega, self.amplitude, self.phase))
+        w, e, ph = self._arrays
         arg = w * t + ph
         return float(np.dot(e, np.sin(arg))), float(np.dot(e * w, np.cos(arg)))
 
@@ -97,13 +103,20 @@ class HarmonicPiston:
         r, _ = self._ramp(t)
         if not r:
             return 0.0
-        n = len(self.omega) if self.free < 0 else self.free
-        w = np.asarray(self.omega[:n])
-        k = np.atleast_1d(wavenumber(w, depth, gravity))
-        theta = w * t - k * x + np.asarray(self.phase[:n])
-        eta = float(np.dot(piston_transfer(k * depth) * np.asarray(self.amplitude[:n]),
-                           np.cos(theta)))
+        w, k, height, ph = self._free(depth, gravity)
+        theta = w * t - k * x + ph
+        eta = float(np.dot(height, np.cos(theta)))
         return r * (eta + self.bound * math.cos(2.0 * theta[0]))
+
+    def _free(self, depth: float, gravity: float) -> tuple[np.ndarray, ...]:
+        """omega_i, k_i, m1_i e_i and phi_i of the free components (dispersion solved once)."""
+        key = (depth, gravity)
+        if key not in self._free_waves:
+            n = len(self.omega) if self.free < 0 else self.free
+            w, e, ph = (v[:n] for v in self._arrays)
+            k = np.atleast_1d(wavenumber(w, depth, gravity))
+            self._free_waves[key] = (w, k, piston_transfer(k * depth) * e, ph)
+        return self._free_waves[key]
 
     @property
     def stroke(self) -> float:
