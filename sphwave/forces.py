@@ -100,19 +100,28 @@ def compute_rates(pos, vel, rho, press, mass, kind, pairs: PairList, kern: Kerne
 def _pack(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_rho2, m, vol,
           fluid, rep, zone_, seen):
     for i in prange(pos.shape[0]):
-        x[i] = pos[i, 0]
-        z[i] = pos[i, 1]
-        u[i] = vel[i, 0]
-        w[i] = vel[i, 1]
-        rho_[i] = rho[i]
-        p_rho2[i] = press[i] / (rho[i] * rho[i])
-        m[i] = mass[i]
-        vol[i] = mass[i] / rho[i]
-        fluid[i] = 1.0 if kind[i] == FLUID else 0.0
-        rep[i] = 1.0 if (repels >> kind[i]) & 1 == 1 else 0.0
-        if plate is not None:
-            zone_[i] = zone(plate, x[i], z[i]) if kind[i] == FLUID else 0
-            seen[i] = seen_from(plate, x[i], z[i], kind[i])
+        pack_one(i, pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_rho2,
+                 m, vol, fluid, rep, zone_, seen)
+
+
+@njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
+def pack_one(i, pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho_, p_rho2, m,
+             vol, fluid, rep, zone_, seen):
+    """Particle i's entries of the `PairData` arrays (x ... seen); the CPU loop and the GPU
+    kernel (cuda/rates.py) both call it."""
+    x[i] = pos[i, 0]
+    z[i] = pos[i, 1]
+    u[i] = vel[i, 0]
+    w[i] = vel[i, 1]
+    rho_[i] = rho[i]
+    p_rho2[i] = press[i] / (rho[i] * rho[i])
+    m[i] = mass[i]
+    vol[i] = mass[i] / rho[i]
+    fluid[i] = 1.0 if kind[i] == FLUID else 0.0
+    rep[i] = 1.0 if (repels >> kind[i]) & 1 == 1 else 0.0
+    if plate is not None:
+        zone_[i] = zone(plate, x[i], z[i]) if kind[i] == FLUID else 0
+        seen[i] = seen_from(plate, x[i], z[i], kind[i])
 
 
 @parallel_loop(fastmath=FASTMATH, error_model="numpy")
@@ -120,27 +129,39 @@ def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, 
                kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
                repulsion, plate, acc, drho, xsph_vel, visc_rate):
     for a in prange(x.shape[0]):
-        lo = start[a]
-        hi = start[a + 1]
-        if fluid[a] == 1.0:
-            ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:hi], x, z, u, w, rho, p_rho2, m,
-                                                   vol, fluid, rep, zone_, seen, kern, laminar,
-                                                   artificial, diffusion, hydrostatic, xsph,
-                                                   repulsion, plate, visc_rate)
-            acc[a, 0] = ax
-            acc[a, 1] = az - gravity
-            xsph_vel[a, 0] = xu
-            xsph_vel[a, 1] = xw
-        else:
-            dr = _boundary_sum(a, nbr[lo:hi], x, z, u, w, m, zone_, seen, kern, plate)
-            vmax = 0.0
-            acc[a, 0] = 0.0
-            acc[a, 1] = 0.0
-            xsph_vel[a, 0] = 0.0
-            xsph_vel[a, 1] = 0.0
-        drho[a] = dr
-        if visc_rate is not None:
-            visc_rate[a] = vmax
+        rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, kern,
+                 gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
+                 acc, drho, xsph_vel, visc_rate)
+
+
+@njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
+def rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
+             kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
+             repulsion, plate, acc, drho, xsph_vel, visc_rate):
+    """Particle a's rates (acc, drho, xsph_vel, visc_rate) from its partners in the pair
+    list; it writes only particle a's entries, so the CPU loop and the GPU kernel
+    (cuda/rates.py) both run it for every particle in parallel."""
+    lo = start[a]
+    hi = start[a + 1]
+    if fluid[a] == 1.0:
+        ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:hi], x, z, u, w, rho, p_rho2, m,
+                                               vol, fluid, rep, zone_, seen, kern, laminar,
+                                               artificial, diffusion, hydrostatic, xsph,
+                                               repulsion, plate, visc_rate)
+        acc[a, 0] = ax
+        acc[a, 1] = az - gravity
+        xsph_vel[a, 0] = xu
+        xsph_vel[a, 1] = xw
+    else:
+        dr = _boundary_sum(a, nbr[lo:hi], x, z, u, w, m, zone_, seen, kern, plate)
+        vmax = 0.0
+        acc[a, 0] = 0.0
+        acc[a, 1] = 0.0
+        xsph_vel[a, 0] = 0.0
+        xsph_vel[a, 1] = 0.0
+    drho[a] = dr
+    if visc_rate is not None:
+        visc_rate[a] = vmax
 
 
 RATE_UNIT = 2.0**-40  # m/s: the viscous rate's resolution in its integer maximum

@@ -1,5 +1,9 @@
 import os
 
+# the GPU kernels run under numba-cuda's simulator unless told otherwise; read when Numba is
+# first imported, so before anything below imports it
+os.environ.setdefault("NUMBA_ENABLE_CUDASIM", "1")
+
 import h5py
 import numpy as np
 

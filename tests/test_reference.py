@@ -134,9 +134,10 @@ def sorted_pairs(pos, kind, reach, grid_pad=1.0, cell=None):
     return order, build_pairs(spos, kind[order] == FLUID, nbrs, reach)
 
 
-def test_compute_rates_matches_an_all_pairs_numpy_sum():
-    """Every effect on, a thin plate, walls, a moving piston: each rate within 1e-12 of the
-    sum of its terms' magnitudes (float64 round-off over ~50 terms is ~1e-14 of it)."""
+def every_effect_patch():
+    """The patch with every effect on, a thin plate, walls and a moving piston, sorted: the
+    loops' arguments, the pair list, the kernel, the scheme, the solids, and the O(N^2)
+    reference rates with their scales (tests/test_cuda.py runs the GPU kernels on it too)."""
     pos, vel, rho, mass, kind = scene_patch()
     h = 1.3 * DP
     eos = TaitEOS(RHO0, C0, 7.0)
@@ -148,10 +149,17 @@ def test_compute_rates_matches_an_all_pairs_numpy_sum():
                     hydrostatic=FourtakasCorrection(RHO0 * G / C0**2, RHO0, 7.0))
     order, pairs = sorted_pairs(pos, kind, 2 * h)
     args = [np.ascontiguousarray(a[order]) for a in (pos, vel, rho, press, mass, kind)]
-    n = len(rho)
-    out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
-    compute_rates(*args, pairs, make_kernel("cubic", h), scheme, Solids(plate=PLATE), out)
     ref = reference(*args, h, scheme)
+    return args, pairs, make_kernel("cubic", h), scheme, Solids(plate=PLATE), ref
+
+
+def test_compute_rates_matches_an_all_pairs_numpy_sum():
+    """Every effect on, a thin plate, walls, a moving piston: each rate within 1e-12 of the
+    sum of its terms' magnitudes (float64 round-off over ~50 terms is ~1e-14 of it)."""
+    args, pairs, kern, scheme, solids, ref = every_effect_patch()
+    n = len(args[2])
+    out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
+    compute_rates(*args, pairs, kern, scheme, solids, out)
     got = {"ax": out.acc[:, 0], "az": out.acc[:, 1] + G * (args[5] == FLUID),
            "drho": out.drho, "xu": out.xsph[:, 0], "xw": out.xsph[:, 1],
            "visc": out.visc_rate}

@@ -1,6 +1,7 @@
 """`sphwave report`: runs its parts, reuses finished runs, and names one commit or says
 which runs are from another."""
 
+import math
 from pathlib import Path
 
 import pytest
@@ -141,3 +142,15 @@ def test_a_run_whose_metrics_failed_gets_nan_cells_not_a_keyerror():
         specs = [RunSpec(scene_from_dict({}), Path("/nonexistent"), {})]
         text = "\n".join(section(part, specs, [dict(row)], "abc"))
         assert "metrics failed: metrics: no crest yet" in text, part.name
+
+
+def test_observed_order_of_an_error_that_scales_as_a_power_of_the_spacing():
+    """e = 3 dp^1.7 on spacings 0.3/13, 0.3/18, 0.3/25 gives 1.7 between each pair; an error
+    that changes sign between two rungs has no order (NaN)."""
+    from sphwave.studies.trains import observed_orders
+
+    dp = [0.3 / 13, 0.3 / 18, 0.3 / 25]
+    assert observed_orders(dp, [3.0 * d**1.7 for d in dp]) == pytest.approx([1.7, 1.7],
+                                                                            rel=1e-12)
+    got = observed_orders(dp, [0.02, -0.01, 0.005])
+    assert all(math.isnan(p) for p in got)

@@ -1,7 +1,9 @@
 """The report's wave-train part (issue 35): the regular wave into a damping zone at second
 and first order, the absorbing paddle against a wall with and without absorption, the
 focused group and the irregular sea, each the shipped case at its default resolution, and
-the regular wave at the finer rung last (the longest run). Their statistics come from
+the regular wave on a ladder of spacings (13, 18 and 25 particles per depth, the last the
+default; a ratio of 1.39 between rungs) with the finer rung last (the longest run), from
+which the observed order of the height's loss. Their statistics come from
 analysis/wavetrain.py, the same as `sphwave waves OUTDIR`."""
 
 from __future__ import annotations
@@ -23,6 +25,10 @@ RUNS = (
     ("regular_o1", "regular_wave", ("wavemaker.order=1",), (5, 15), (4.0, 4.19, 4.47)),
     ("focused", "focused_group", (), (0, 30), None),
     ("irregular", "irregular_sea", (), (5, 15), None),
+    ("regular_o2_13ppd", "regular_wave", (f"resolution.dp={0.3 / 13!r}",), (5, 15),
+     (4.0, 4.19, 4.47)),
+    ("regular_o2_18ppd", "regular_wave", (f"resolution.dp={0.3 / 18!r}",), (5, 15),
+     (4.0, 4.19, 4.47)),
     ("regular_o2_fine", "regular_wave", ("resolution.dp=0.0075",), (5, 15),
      (4.0, 4.19, 4.47)),
 )
@@ -91,6 +97,8 @@ def table(rows: list[dict]) -> list[str]:
                                  f"{r.get('a2_stokes', math.nan):.2e}",
                                  _pct(r.get("a2_spread", math.nan)),
                                  f"{r.get('growth_max', math.nan):.3f}"] for r in reg])
+    if ladder := ladder_table(rows):
+        out += ["", *ladder]
     sea = [r for r in rows if r.get("kind") == "irregular"]
     if sea:
         out += ["", *_markdown(["run", "particles", "wall time", "gauge x", "Hm0 / target",
@@ -108,6 +116,33 @@ def table(rows: list[dict]) -> list[str]:
                                  f"{r.get('crest', math.nan):.4f}",
                                  f"{r.get('lag', math.nan):+.3f}"] for r in foc])]
     return out
+
+
+def observed_orders(dp: list[float], err: list[float]) -> list[float]:
+    """p between successive rungs (coarse to fine), log(e_i / e_i+1) / log(dp_i / dp_i+1):
+    the order at which an error that scales as dp^p falls; NaN where an error is not
+    positive (a sign change: the rungs straddle the answer)."""
+    return [math.log(e0 / e1) / math.log(d0 / d1) if e0 > 0.0 and e1 > 0.0 else math.nan
+            for d0, d1, e0, e1 in zip(dp, dp[1:], err, err[1:], strict=False)]
+
+
+def ladder_table(rows: list[dict]) -> list[str]:
+    """The regular wave at order 2 on each spacing: its loss of height at 1 L and 3 L
+    (1 - mean H / H) and the order observed between successive rungs."""
+    from sphwave.studies.report import _markdown
+
+    rungs = sorted((r for r in rows if r["run"].startswith("regular_o2")
+                    and not math.isnan(r.get("H_3L", math.nan))), key=lambda r: -r["dp"])
+    if len(rungs) < 2:
+        return []
+    dp = [r["dp"] for r in rungs]
+    loss = {n: [1.0 - r[f"H_{n}L"] for r in rungs] for n in (1, 3)}
+    order = {n: [math.nan, *observed_orders(dp, loss[n])] for n in (1, 3)}
+    body = [[r["run"], f"{r['dp']:.5f}", f"{r['target'] / r['dp']:.1f}",
+             f"{loss[1][i]:.4f}", f"{order[1][i]:.2f}", f"{loss[3][i]:.4f}",
+             f"{order[3][i]:.2f}"] for i, r in enumerate(rungs)]
+    return _markdown(["run", "dp (m)", "particles per H", "1 - H/H0 at 1 L",
+                      "order (from the rung above)", "at 3 L", "order"], body)
 
 
 def figures(specs_done: list[RunSpec], rows: list[dict], folder: Path) -> list:
