@@ -55,16 +55,8 @@ def _advanced(rho_from, rate, step, kind, floor):
 def predictor(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos_n, vel_n,
               rho_n):
     """Keep r, v and rho at n in *_n and advance pos, vel, rho to n + 1/2."""
-    half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        rho_n[i] = rho[i]
-        rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
-        if kind[i] == FLUID:
-            for d in range(2):
-                pos_n[i, d] = pos[i, d]
-                vel_n[i, d] = vel[i, d]
-                pos[i, d] += half * (vel[i, d] + xsph[i, d])
-                vel[i, d] += half * acc[i, d]
+        predict_one(i, pos, vel, rho, kind, acc, drho, xsph, dt, floor, pos_n, vel_n, rho_n)
 
 
 @parallel_loop()
@@ -72,22 +64,16 @@ def corrector(pos, vel, rho, kind, acc, drho, xsph, dt, floor: DensityFloor, pos
               rho_n, midpoint):
     """Advance from n + 1/2 (in pos, vel, rho) to n + 1 with the rates at n + 1/2; the
     density too when `midpoint` (the seed's), else it stays at n + 1/2 for `close_density`."""
-    half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        if midpoint:
-            rho[i] = _advanced(rho_n[i], drho[i], dt, kind[i], floor)
-        if kind[i] == FLUID:
-            for d in range(2):
-                vel[i, d] = vel_n[i, d] + dt * acc[i, d]
-                pos[i, d] = pos_n[i, d] + half * (vel_n[i, d] + vel[i, d]) + dt * xsph[i, d]
+        correct_one(i, pos, vel, rho, kind, acc, drho, xsph, dt, floor, pos_n, vel_n, rho_n,
+                    midpoint)
 
 
 @parallel_loop()
 def close_density(rho, kind, drho, dt, floor: DensityFloor):
     """The Verlet density update's second half, rho^{n+1} = rho^{n+1/2} + dt/2 D^{n+1}."""
-    half = 0.5 * dt
     for i in prange(rho.shape[0]):
-        rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
+        close_one(i, rho, kind, drho, dt, floor)
 
 
 @parallel_loop()
@@ -97,9 +83,50 @@ def stable_dt(acc, visc_rate, kind, h, c0, cfl):
     dt_f = np.full(n, np.inf)
     dt_c = np.empty(n)
     for i in prange(n):
-        if kind[i] == FLUID:
-            a = np.sqrt(acc[i, 0] ** 2 + acc[i, 1] ** 2)
-            if a > 0.0:
-                dt_f[i] = np.sqrt(h / a)
-        dt_c[i] = h / (c0 + visc_rate[i])
+        dt_f[i], dt_c[i] = dt_limits(i, acc, visc_rate, kind, h, c0)
     return cfl * min(dt_f.min(), dt_c.min())
+
+
+# The per-particle bodies: the CPU loops above and the GPU kernels (cuda/integrate.py) run them.
+
+
+@njit(cache=True, inline="always")
+def predict_one(i, pos, vel, rho, kind, acc, drho, xsph, dt, floor, pos_n, vel_n, rho_n):
+    half = 0.5 * dt
+    rho_n[i] = rho[i]
+    rho[i] = _advanced(rho[i], drho[i], half, kind[i], floor)
+    if kind[i] == FLUID:
+        for d in range(2):
+            pos_n[i, d] = pos[i, d]
+            vel_n[i, d] = vel[i, d]
+            pos[i, d] += half * (vel[i, d] + xsph[i, d])
+            vel[i, d] += half * acc[i, d]
+
+
+@njit(cache=True, inline="always")
+def correct_one(i, pos, vel, rho, kind, acc, drho, xsph, dt, floor, pos_n, vel_n, rho_n,
+                midpoint):
+    half = 0.5 * dt
+    if midpoint:
+        rho[i] = _advanced(rho_n[i], drho[i], dt, kind[i], floor)
+    if kind[i] == FLUID:
+        for d in range(2):
+            vel[i, d] = vel_n[i, d] + dt * acc[i, d]
+            pos[i, d] = pos_n[i, d] + half * (vel_n[i, d] + vel[i, d]) + dt * xsph[i, d]
+
+
+@njit(cache=True, inline="always")
+def close_one(i, rho, kind, drho, dt, floor):
+    rho[i] = _advanced(rho[i], drho[i], 0.5 * dt, kind[i], floor)
+
+
+@njit(cache=True, inline="always")
+def dt_limits(i, acc, visc_rate, kind, h, c0):
+    """Particle i's force limit sqrt(h / |a|) (inf for a wall, or at rest) and its sound and
+    viscosity limit h / (c0 + s_i), before the CFL factor."""
+    dt_f = np.inf
+    if kind[i] == FLUID:
+        a = np.sqrt(acc[i, 0] ** 2 + acc[i, 1] ** 2)
+        if a > 0.0:
+            dt_f = np.sqrt(h / a)
+    return dt_f, h / (c0 + visc_rate[i])

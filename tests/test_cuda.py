@@ -20,7 +20,8 @@ from test_reference import G, every_effect_patch  # noqa: E402
 from sphwave.cuda.rates import compute_rates_cuda  # noqa: E402
 from sphwave.forces import PairData, Rates, compute_rates  # noqa: E402
 from sphwave.neighbors import PairList  # noqa: E402
-from sphwave.particles import FLUID  # noqa: E402
+from sphwave.particles import FIXED, FLUID, MOVING, kind_mask  # noqa: E402
+from sphwave.scheme import DensityFloor  # noqa: E402
 
 
 @pytest.mark.parametrize("visc_rate", [True, False])
@@ -46,3 +47,58 @@ def test_the_gpu_rates_are_the_cpu_loops(visc_rate):
     assert np.array_equal(gpu.visc_rate, cpu.visc_rate)  # whole RATE_UNITs (forces.py)
     assert (gpu.visc_rate == -1.0).all() != visc_rate  # written only when asked for
     assert np.abs(gpu.acc[fluid, 1] + G).max() > 0.0 and np.abs(gpu.drho).max() > 0.0
+
+
+def random_state(n: int = 500, seed: int = 11):
+    """Fluid, wall (FIXED) and piston particles with random positions, velocities, densities
+    on both sides of rho0 (some walls below it: the floor's clamp acts) and rates."""
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(np.array([FLUID, FIXED, MOVING], dtype=np.int8), n, p=[0.7, 0.2, 0.1])
+    return dict(pos=rng.uniform(0, 1, (n, 2)), vel=rng.normal(0, 0.3, (n, 2)),
+                rho=1000.0 + rng.normal(0, 3.0, n), kind=kind, acc=rng.normal(0, 5.0, (n, 2)),
+                drho=rng.normal(0, 50.0, n), xsph=rng.normal(0, 0.01, (n, 2)),
+                visc_rate=rng.uniform(0, 0.5, n))
+
+
+@pytest.mark.parametrize("midpoint", [False, True])
+def test_the_gpu_step_is_the_cpu_step(midpoint):
+    """Predictor, corrector, the density's second half and the pressure: bit for bit (the
+    same operations in the same order, no contraction in these loops on either side), the
+    floor's clamp included."""
+    from sphwave import integrate
+    from sphwave.cuda import integrate as gpu
+    from sphwave.physics.eos import TaitEOS, tait_pressure
+
+    floor = DensityFloor(1000.0, kind_mask(FIXED, MOVING))
+    eos = TaitEOS(1000.0, 14.0, 7.0)
+    cpu = random_state()
+    n = cpu["rho"].size
+    cpu |= {"pos_n": np.zeros((n, 2)), "vel_n": np.zeros((n, 2)), "rho_n": np.zeros(n),
+            "press": np.zeros(n)}
+    dev = {k: cuda.to_device(v) for k, v in cpu.items()}  # copies: cpu's stay on the host
+    order = ("pos", "vel", "rho", "kind", "acc", "drho", "xsph")
+    for backend, s in ((integrate, cpu), (gpu, dev)):
+        backend.predictor(*(s[k] for k in order), 1e-4, floor, s["pos_n"], s["vel_n"],
+                          s["rho_n"])
+        backend.corrector(*(s[k] for k in order), 1e-4, floor, s["pos_n"], s["vel_n"],
+                          s["rho_n"], midpoint)
+        backend.close_density(s["rho"], s["kind"], s["drho"], 1e-4, floor)
+    tait_pressure(eos, cpu["rho"], cpu["press"])
+    gpu.tait_pressure(eos, dev["rho"], dev["press"])
+    for name in ("pos", "vel", "rho", "pos_n", "vel_n", "rho_n", "press"):
+        assert np.array_equal(dev[name].copy_to_host(), cpu[name]), name
+    walls = cpu["kind"] != FLUID
+    assert (cpu["rho"][walls] == 1000.0).any()  # the clamp acted
+
+
+def test_the_gpu_time_step_is_the_cpu_one():
+    """The smallest limit, found by a reduction on the device: the same number."""
+    from sphwave import integrate
+    from sphwave.cuda import integrate as gpu
+
+    s = random_state()
+    s["acc"][0] = 0.0  # a fluid particle at rest has no force limit
+    args = (s["acc"], s["visc_rate"], s["kind"], 0.013, 14.0, 0.2)
+    on = cuda.to_device
+    dt = gpu.stable_dt(*(on(a) for a in args[:3]), *args[3:], cuda.device_array(s["rho"].size))
+    assert dt == integrate.stable_dt(*args)

@@ -17,7 +17,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import prange
+from numba import njit, prange
 
 from sphwave.jit import parallel_loop
 
@@ -48,9 +48,23 @@ def tait_pressure(eos: TaitEOS, rho: np.ndarray, out: np.ndarray) -> None:
     inv = 1.0 / eos.rho0
     if eos.gamma == 7.0:  # the usual exponent by three products: pow() is 5x dearer
         for i in prange(rho.shape[0]):
-            r = rho[i] * inv
-            r2 = r * r
-            out[i] = b * (r2 * r2 * r2 * r - 1.0)
+            out[i] = tait7(b, inv, rho[i])
     else:
         for i in prange(rho.shape[0]):
-            out[i] = b * ((rho[i] * inv) ** eos.gamma - 1.0)
+            out[i] = tait(b, inv, eos.gamma, rho[i])
+
+
+# one particle's pressure, for the loop above and the GPU kernel (cuda/integrate.py)
+
+
+@njit(cache=True, inline="always")
+def tait7(b: float, inv_rho0: float, rho: float) -> float:
+    """B [(rho / rho0)^7 - 1] by three products."""
+    r = rho * inv_rho0
+    r2 = r * r
+    return b * (r2 * r2 * r2 * r - 1.0)
+
+
+@njit(cache=True, inline="always")
+def tait(b: float, inv_rho0: float, gamma: float, rho: float) -> float:
+    return b * ((rho * inv_rho0) ** gamma - 1.0)
