@@ -102,3 +102,69 @@ def test_the_gpu_time_step_is_the_cpu_one():
     on = cuda.to_device
     dt = gpu.stable_dt(*(on(a) for a in args[:3]), *args[3:], cuda.device_array(s["rho"].size))
     assert dt == integrate.stable_dt(*args)
+
+
+def plate_solver():
+    """A small flume with a thin plate (674 particles), ghost-node walls and the MLS filter,
+    its densities disturbed so that the passes have work to do."""
+    from sphwave.build import build_solver
+    from sphwave.scene import load_scene
+
+    s = build_solver(load_scene("cases/solitary_plate.toml", [
+        "resolution.dp=0.04", "domain.length=2.0", "plate.start=0.8", "plate.length=0.6",
+        "plate.thickness=0.04", "gauges.x=[1.0]"]))
+    s.particles.rho[:] += np.random.default_rng(3).normal(0.0, 2.0, s.particles.n)
+    return s
+
+
+@pytest.mark.parametrize("mls", [True, False])
+def test_the_gpu_density_filter_is_the_cpu_one(mls):
+    """MLS and Shepard over the cell list, the plate's visibility included: bit for bit."""
+    from sphwave.cuda import densities as gpu
+    from sphwave.physics.filters import filter_density
+
+    s = plate_solver()
+    p, nb = s.particles, s.neighbours
+    cpu = np.empty(p.n)
+    filter_density(p.pos, p.rho, p.mass, p.kind, nb, s.kernel, mls, s.solids.plate, cpu)
+    on = cuda.to_device
+    dev = cuda.device_array(p.n)
+    gpu.filter_density(on(p.pos), on(p.rho), on(p.mass), on(p.kind),
+                       type(nb)(on(nb.cell), on(nb.cell_start), nb.nx, nb.nz), s.kernel, mls,
+                       s.solids.plate, dev)
+    assert np.array_equal(dev.copy_to_host(), cpu)
+    assert not np.array_equal(cpu, p.rho)  # it filtered
+
+
+@pytest.mark.parametrize("open_surface", [False, True])
+def test_the_gpu_wall_densities_are_the_cpu_ones(open_surface):
+    """The ghost-node reset (which walls are near the surface too) and, with the open value,
+    the per-step pass over those walls: bit for bit."""
+    from sphwave.cuda import densities as gpu
+    from sphwave.physics.boundary import surface_density, wall_density
+
+    s = plate_solver()
+    p, walls = s.particles, s.scheme.walls._replace(open=open_surface)
+    args = (s.grid, s.kernel, s.solids.plate)
+    out, near = p.rho.copy(), np.zeros(p.n, dtype=np.int8)
+    wall_density(p.pos, p.mirror, p.ghost, p.rho, p.mass, p.kind, s.cell_start, *args,
+                 s.solids.ghosted, walls, out, near)
+    on = cuda.to_device
+    d_pos, d_mirror, d_rho, d_mass, d_kind, d_start = (on(a) for a in (
+        p.pos, p.mirror, p.rho, p.mass, p.kind, s.cell_start))
+    d_out, d_near = on(p.rho), on(np.full(p.n, 7, dtype=np.int8))
+    gpu.wall_density(d_pos, d_mirror, on(p.ghost), d_rho, d_mass, d_kind, d_start, *args,
+                     s.solids.ghosted, walls, d_out, d_near)
+    assert np.array_equal(d_out.copy_to_host(), out)
+    assert np.array_equal(d_near.copy_to_host(), near)
+    assert near.sum() > 0 and not np.array_equal(out, p.rho)  # surface walls, resets
+
+    near_walls = np.flatnonzero(near)
+    out2 = p.rho.copy()
+    surface_density(near_walls, p.pos, p.mirror, p.rho, p.mass, p.kind, s.cell_start, *args,
+                    walls, out2)
+    d_out2 = on(p.rho)
+    gpu.surface_density(on(near_walls), d_pos, d_mirror, d_rho, d_mass, d_kind, d_start, *args,
+                        walls, d_out2)
+    assert np.array_equal(d_out2.copy_to_host(), out2)
+    assert not np.array_equal(out2, p.rho)  # the open value acted

@@ -5,8 +5,9 @@ Each thread runs the very functions the CPU `prange` loop runs for one particle,
 `forces.pack_one` and `forces.rates_of`, with the same pair terms: numba-cuda compiles a
 Numba `njit` function called from a kernel as a device function, so the physics is written
 once. An effect that is None is pruned from the device code as from the CPU code (jit.py).
-Without a GPU the kernels run under numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1), which
-is how the test suite checks them against the CPU loop (tests/test_cuda.py).
+Without a GPU the kernels run under numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1), in
+Python (`on_device`), which is how the test suite checks them against the CPU loop
+(tests/test_cuda.py).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 from types import FunctionType
 
 from numba import config, cuda
+from numba.core.dispatcher import Dispatcher
 
 from sphwave import forces
 from sphwave.forces import PairData, Rates
@@ -24,22 +26,30 @@ from sphwave.scheme import Scheme, Solids
 THREADS = 128  # per block: a multiple of the warp (32)
 
 
-def on_device(func, **inner):
-    """`func` as a kernel calls it: the njit function itself on a GPU. Under the simulator a
-    kernel's arrays are the simulator's wrappers, which a compiled function cannot take, so
-    there it is `func`'s Python source, and so are the functions `inner` names (those it
-    passes arrays to); the pair terms, which take numbers, stay compiled."""
-    if not config.ENABLE_CUDASIM or not hasattr(func, "py_func"):
+def on_device(func):
+    """`func` as a kernel calls it: the njit function itself on a GPU, where numba-cuda
+    compiles it as a device function. Under the simulator a kernel's arrays are the
+    simulator's wrappers, which a compiled function cannot take, so there it is `func`'s
+    Python source, with every njit function it calls (at any depth) as Python too."""
+    if not config.ENABLE_CUDASIM or not isinstance(func, Dispatcher):
         return func
-    names = {**func.py_func.__globals__, **{k: on_device(v) for k, v in inner.items()}}
-    return FunctionType(func.py_func.__code__, names, func.py_func.__name__,
-                        func.py_func.__defaults__, func.py_func.__closure__)
+    return _as_python(func, {})
+
+
+def _as_python(func: Dispatcher, done: dict) -> FunctionType:
+    if func in done:
+        return done[func]
+    py = func.py_func
+    names = dict(py.__globals__)
+    done[func] = FunctionType(py.__code__, names, py.__name__, py.__defaults__, py.__closure__)
+    for name, value in py.__globals__.items():
+        if isinstance(value, Dispatcher):
+            names[name] = _as_python(value, done)
+    return done[func]
 
 
 pack_one = on_device(forces.pack_one)
-rates_of = on_device(forces.rates_of, _boundary_sum=forces._boundary_sum,
-                     _fluid_sums=on_device(forces._fluid_sums,
-                                           _larger_rate=forces._larger_rate))
+rates_of = on_device(forces.rates_of)
 
 
 @cuda.jit

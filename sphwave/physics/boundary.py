@@ -133,19 +133,28 @@ def wall_density(pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid
     densities before the reset: writing into rho itself raced (a ghost's sum over solids
     read walls that another thread was resetting), and runs on two threads did not repeat
     bit for bit."""
-    inv_h = 1.0 / kern.h
     for a in prange(pos.shape[0]):
-        near[a] = 0
-        if (ghosted >> kind[a]) & 1 == 0 or ghost[a] == NO_GHOST:
-            continue  # not a wall, or a wall with no ghost node
-        m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
-        if filled < mdbc.full:
-            near[a] = 1
-            if mdbc.open:
-                out[a] = _open_value(m, mdbc.rho0)
-            continue
-        value = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
-        out[a] = max(value, rho[a]) if ghost[a] == GHOST_RAISE else value
+        wall_one(a, pos, mirror, ghost, rho, mass, kind, cell_start, grid, kern, plate, ghosted,
+                 mdbc, out, near)
+
+
+@njit(cache=True, inline="always")
+def wall_one(a, pos, mirror, ghost, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel,
+             plate, ghosted: int, mdbc: ModifiedDBC, out, near):
+    """`wall_density` for particle a; the CPU loop and the GPU kernel (cuda/densities.py) both
+    call it."""
+    near[a] = 0
+    if (ghosted >> kind[a]) & 1 == 0 or ghost[a] == NO_GHOST:
+        return  # not a wall, or a wall with no ghost node
+    m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
+    if filled < mdbc.full:
+        near[a] = 1
+        if mdbc.open:
+            out[a] = _open_value(m, mdbc.rho0)
+        return
+    inv_h = 1.0 / kern.h
+    value = _extrapolated(m, -mirror[a, 0] * inv_h, -mirror[a, 1] * inv_h, mdbc)
+    out[a] = max(value, rho[a]) if ghost[a] == GHOST_RAISE else value
 
 
 @parallel_loop()
@@ -155,10 +164,17 @@ def surface_density(walls, pos, mirror, rho, mass, kind, cell_start, grid: CellG
     the walls near the free surface at the last reset) whose ghost's support is still not
     full; one that the water has since covered keeps its own until the next reset."""
     for j in prange(walls.shape[0]):
-        a = walls[j]
-        m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
-        if filled < mdbc.full:
-            out[a] = _open_value(m, mdbc.rho0)
+        surface_one(walls[j], pos, mirror, rho, mass, kind, cell_start, grid, kern, plate, mdbc,
+                    out)
+
+
+@njit(cache=True, inline="always")
+def surface_one(a, pos, mirror, rho, mass, kind, cell_start, grid: CellGrid, kern: Kernel,
+                plate, mdbc: ModifiedDBC, out):
+    """`surface_density` for wall a (CPU loop and GPU kernel, cuda/densities.py)."""
+    m, filled = _ghost_sums(a, pos, mirror, rho, mass, kind, cell_start, grid, kern, plate)
+    if filled < mdbc.full:
+        out[a] = _open_value(m, mdbc.rho0)
 
 
 @njit(cache=True, inline="always")

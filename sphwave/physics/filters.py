@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import prange
+from numba import njit, prange
 
 from sphwave.jit import parallel_loop
 from sphwave.kernels import Kernel, kernel_w
@@ -35,26 +35,32 @@ class ShepardFilter(NamedTuple):
 def filter_density(pos, rho, mass, kind, nbrs: Neighbours, kern: Kernel, mls: bool, plate,
                    out):
     """Filtered density of every fluid particle into `out` (boundaries copied)."""
-    n = pos.shape[0]
+    for a in prange(pos.shape[0]):
+        out[a] = filtered_one(a, pos, rho, mass, kind, nbrs.cell, nbrs.cell_start, nbrs.nx,
+                              nbrs.nz, kern, mls, plate)
+
+
+@njit(cache=True, inline="always")
+def filtered_one(a, pos, rho, mass, kind, cell, cell_start, nx, nz, kern: Kernel, mls: bool,
+                 plate) -> float:
+    """Particle a's filtered density (its own for a boundary particle); the CPU loop above
+    and the GPU kernel (cuda/densities.py) both call it."""
+    if kind[a] != FLUID:
+        return rho[a]
     supp2 = 4.0 * kern.h * kern.h
-    cell, cell_start, nx, nz = nbrs.cell, nbrs.cell_start, nbrs.nx, nbrs.nz
-    for a in prange(n):
-        if kind[a] != FLUID:
-            out[a] = rho[a]
-            continue
-        xa = pos[a, 0]
-        za = pos[a, 1]
-        m = NO_MOMENTS  # A and s = sum m W (1, x_ab, z_ab)
-        for dcol in range(-1, 2):
-            lo, hi = column_range(cell_start, cell[a], dcol, nx, nz)
-            for b in range(lo, hi):
-                dx = xa - pos[b, 0]
-                dz = za - pos[b, 1]
-                r2 = dx * dx + dz * dz
-                if r2 >= supp2:
-                    continue
-                if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
-                    continue
-                mw = mass[b] * kernel_w(kern, np.sqrt(r2))
-                m = add_moments(m, mw / rho[b], mw, dx, dz)
-        out[a] = mls_value(m) if mls else m[6] / m[0]
+    xa = pos[a, 0]
+    za = pos[a, 1]
+    m = NO_MOMENTS  # A and s = sum m W (1, x_ab, z_ab)
+    for dcol in range(-1, 2):
+        lo, hi = column_range(cell_start, cell[a], dcol, nx, nz)
+        for b in range(lo, hi):
+            dx = xa - pos[b, 0]
+            dz = za - pos[b, 1]
+            r2 = dx * dx + dz * dz
+            if r2 >= supp2:
+                continue
+            if not visible(plate, xa, za, pos[b, 0], pos[b, 1], kind[b]):
+                continue
+            mw = mass[b] * kernel_w(kern, np.sqrt(r2))
+            m = add_moments(m, mw / rho[b], mw, dx, dz)
+    return mls_value(m) if mls else m[6] / m[0]
