@@ -34,20 +34,21 @@ def threading_report() -> str:
 
 
 def run_benchmark(dps: list[float], steps: int, case: str | None = None,
-                  overrides: list[str] | tuple = (), profile: bool = False) -> list[dict]:
+                  overrides: list[str] | tuple = (), profile: bool = False,
+                  device: str = "cpu") -> list[dict]:
     coarse = _scene(case, [*overrides, "resolution.dp=0.05"])
-    warm = build_solver(coarse)
+    warm = build_solver(coarse, device)
     for _ in range(min(coarse.physics.filter_every, steps) + 2):  # compile first, so that
         warm.step()  # neither timing nor memory counts it
     print(f"sphwave bench: {threading_report()}", flush=True)
     if profile:
-        return [profile_run(_scene(case, [*overrides, f"resolution.dp={dp}"]), steps)
+        return [profile_run(_scene(case, [*overrides, f"resolution.dp={dp}"]), steps, device)
                 for dp in dps]
     results = []
     for dp in dps:
         scene = _scene(case, [*overrides, f"resolution.dp={dp}"])
         tracemalloc.start()
-        solver = build_solver(scene)
+        solver = build_solver(scene, device)
         solver.step()
         t0 = time.perf_counter()
         for _ in range(steps):
@@ -70,13 +71,13 @@ def run_benchmark(dps: list[float], steps: int, case: str | None = None,
     return results
 
 
-def profile_run(scene, steps: int) -> dict:
+def profile_run(scene, steps: int, device: str = "cpu") -> dict:
     """`steps` steps of the scene as `sphwave run` makes them; prints the phase table."""
     from sphwave.profiling import phase_table, profile_phases
     from sphwave.run import make_simulation
 
     with tempfile.TemporaryDirectory() as out:
-        sim = make_simulation(scene, out, max_steps=steps, progress=False)
+        sim = make_simulation(scene, out, max_steps=steps, progress=False, device=device)
         times = profile_phases(sim)
         sim.run()
     n = sim.solver.particles.n

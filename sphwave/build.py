@@ -134,11 +134,34 @@ def repulsion_of(scene: Scene, flume: Flume) -> LennardJonesRepulsion | None:
     return LennardJonesRepulsion(scene.resolution.dp, strength, kind_mask(*kinds))
 
 
-def build_solver(scene: Scene) -> Solver:
+DEVICES = ("cpu", "cuda")
+
+
+def solver_class(device: str) -> type[Solver]:
+    """The Solver of a device: "cpu" (Numba's parallel loops) or "cuda" (an NVIDIA GPU with
+    numba-cuda, cuda/solver.py); a SceneError, naming the option, where it cannot run."""
+    if device not in DEVICES:
+        raise SceneError(f"--device = {device!r}: must be one of {', '.join(DEVICES)}")
+    if device == "cpu":
+        return Solver
+    try:
+        from sphwave.cuda.solver import CudaSolver, gpu_available
+    except ImportError as err:
+        raise SceneError(f"--device cuda: numba-cuda cannot be imported ({err}); install it "
+                         "with pip install \".[cuda]\"") from None
+    if not gpu_available():
+        raise SceneError("--device cuda: no CUDA GPU found (numba.cuda.is_available() is "
+                         "False: no NVIDIA GPU or no driver); run without --device")
+    return CudaSolver
+
+
+def build_solver(scene: Scene, device: str = "cpu") -> Solver:
+    """The solver of `scene` on `device` (solver_class)."""
+    cls = solver_class(device)
     res, fl = scene.resolution, scene.fluid
     h = res.coefh * res.dp
     particles, flume, eos = build_geometry(scene)
     scheme = scheme_from_scene(scene, h, eos.c0)._replace(repulsion=repulsion_of(scene, flume))
-    return Solver(particles, flume, make_kernel(scene.physics.kernel, h), eos, scheme,
-                  solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update,
-                  damping=damping_of(scene))
+    return cls(particles, flume, make_kernel(scene.physics.kernel, h), eos, scheme,
+               solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update,
+               damping=damping_of(scene))

@@ -86,6 +86,7 @@ def restore(sim, path: Path) -> None:
         s.pairs = PairList(f["pairs/start"][()], f["pairs/nbr"][()])
         s.t, s.steps, s.dt = float(f.attrs["t"]), int(f.attrs["steps"]), float(f.attrs["dt"])
         s.sorts = int(f.attrs["sorts"])
+        s.host_changed()
         sim.wall_time_before = float(f.attrs.get("wall_time_s", 0.0))  # older files: none
         held = float(f.attrs["held_at"])
         s.piston.held_at = None if np.isnan(held) else held

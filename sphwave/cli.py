@@ -21,7 +21,7 @@ def _run(args: argparse.Namespace) -> int:
 
     scene, outdir = _scene_and_outdir(args)
     sim = make_simulation(scene, outdir, args.max_steps, progress=not args.quiet,
-                          resume=args.resume is not None)
+                          resume=args.resume is not None, device=args.device)
     p = sim.solver.particles
     print(f"sphwave: {scene.name}: {p.n} particles ({int(p.fluid.sum())} fluid), "
           f"dp = {scene.resolution.dp} m, h = {sim.solver.kernel.h:.4g} m, "
@@ -91,7 +91,8 @@ def _added_sections(case: str, overrides: list[str]) -> list[str]:
 def _bench(args: argparse.Namespace) -> int:
     from sphwave.bench import run_benchmark
 
-    run_benchmark(args.dp, args.steps, args.case, args.overrides, profile=args.profile)
+    run_benchmark(args.dp, args.steps, args.case, args.overrides, profile=args.profile,
+                  device=args.device)
     return 0
 
 
@@ -283,6 +284,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", "-q", action="store_true", help="no progress line")
     run.add_argument("--resume", metavar="OUTDIR",
                      help="go on from OUTDIR/checkpoint.h5, bit for bit (no CASE then)")
+    _add_device(run)
     run.set_defaults(func=_run)
 
     bench = sub.add_parser("bench", help="particle-steps/s and peak memory of a standard scene")
@@ -293,6 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--profile", action="store_true",
                        help="time per phase of a full run (callbacks and output included)")
     bench.add_argument("overrides", nargs="*", help="scene overrides")
+    _add_device(bench)
     bench.set_defaults(func=_bench)
 
     gauges = sub.add_parser("gauges", help="free-surface gauges and point probes from the VTUs")
@@ -408,6 +411,11 @@ def _add_analysis_commands(sub) -> tuple[argparse.ArgumentParser, ...]:
     report.add_argument("--quiet", "-q", action="store_true", help="no progress line")
     report.set_defaults(func=_report)
     return positions, ladder, sweep, report
+
+
+def _add_device(parser) -> None:
+    parser.add_argument("--device", default="cpu", help="cpu (default) or cuda: the whole "
+                        "step on an NVIDIA GPU (pip install \".[cuda]\"; refused without one)")
 
 
 def _add_threads(*parsers) -> None:

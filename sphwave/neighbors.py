@@ -145,11 +145,15 @@ def _partners(a, pos, fluid, nbrs, reach2, out, at):
 @parallel_loop()
 def moved_beyond(pos: np.ndarray, since: np.ndarray, distance: float) -> bool:
     """Whether any particle is further than `distance` from where it was (`since`)."""
-    d2 = distance * distance
     far = 0
     for i in prange(pos.shape[0]):
-        dx = pos[i, 0] - since[i, 0]
-        dz = pos[i, 1] - since[i, 1]
-        if dx * dx + dz * dz > d2:
-            far += 1
+        far += moved_one(i, pos, since, distance)
     return far > 0
+
+
+@njit(cache=True, inline="always")
+def moved_one(i, pos, since, distance) -> int:
+    """1 if particle i is further than `distance` from `since[i]`, else 0."""
+    dx = pos[i, 0] - since[i, 0]
+    dz = pos[i, 1] - since[i, 1]
+    return 1 if dx * dx + dz * dz > distance * distance else 0

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import tomli_w
 
-from sphwave.build import build_solver
+from sphwave.build import build_solver, solver_class
 from sphwave.callbacks import (
     ActiveAbsorption,
     Diagnostics,
@@ -38,13 +38,15 @@ from sphwave.writers import TimeSeriesWriter, VTUSeries
 
 
 def make_simulation(scene: Scene, outdir: str | Path, max_steps: int | None = None,
-                    progress: bool = True, resume: bool = False) -> Simulation:
+                    progress: bool = True, resume: bool = False,
+                    device: str = "cpu") -> Simulation:
     """A Simulation of `scene` writing into `outdir` (created; the resolved scene first).
     `resume`: go on from `outdir`'s checkpoint instead (checkpoint.py); run it with
-    `sim.run(resumed=True)`."""
+    `sim.run(resumed=True)`. `device`: "cpu" or "cuda" (build.solver_class)."""
+    solver_class(device)  # refused before anything is written
     outdir = output_folder(outdir)
     origin = provenance()
-    solver = build_solver(scene)
+    solver = build_solver(scene, device)
     sensors = None  # placed before anything is written: a sensor off every face is refused
     if scene.probes is not None:
         sensors = place_sensors(solver.flume, scene.probes.points, scene.probes.size)

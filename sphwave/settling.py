@@ -32,6 +32,7 @@ class VelocityDamping:
     def __call__(self, sim: Simulation) -> None:
         p = sim.solver.particles
         p.vel[p.kind == FLUID] /= 1.0 + sim.solver.dt / self.tau
+        sim.solver.host_changed()
 
 
 def settle(solver: Solver, duration: float, tau: float,
@@ -40,8 +41,10 @@ def settle(solver: Solver, duration: float, tau: float,
     held at its start, then set the fluid at rest and the clock to t = 0. `callbacks` (a
     watchdog, a progress line) run during it. Returns the number of settling steps."""
     solver.piston.hold(0.0)  # move_boundaries leaves it at its start
+    solver.sync_host()
     p = solver.particles
     p.vel[p.kind == MOVING] = 0.0
+    solver.host_changed()
     sim = Simulation(solver, duration, max_steps)
     sim.callbacks.update(callbacks or {})
     sim.callbacks["damping"] = VelocityDamping(tau)
@@ -50,7 +53,9 @@ def settle(solver: Solver, duration: float, tau: float,
     finally:
         solver.piston.release()
     steps = solver.steps
+    p = solver.particles  # (the run ended with the host arrays current)
     p.vel[p.kind == FLUID] = 0.0
+    solver.host_changed()
     solver.t, solver.steps, solver.dt = 0.0, 0, 0.0
     solver.move_boundaries(0.0)
     solver.rates()  # the rates at t = 0 see the fluid at rest

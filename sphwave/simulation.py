@@ -50,9 +50,11 @@ class Simulation:
         return [*self.callbacks.values(), *self.writers.values()]
 
     def _fire(self) -> None:
-        for event in self._events():
-            if event.schedule.due(self.t, self.steps):
-                event(self)
+        due = [e for e in self._events() if e.schedule.due(self.t, self.steps)]
+        if due:
+            self.solver.sync_host()  # events read (and a few write) the host arrays
+        for event in due:
+            event(self)
 
     def _dt(self) -> float:
         """The stable dt, shortened to land on the next scheduled time (never a sliver)."""
@@ -86,6 +88,7 @@ class Simulation:
             while not self.done() and self.stop_signal is None:
                 self.solver.step(self._dt())
                 self._fire()
+            self.solver.sync_host()
             if "checkpoint" in self.writers:  # however it ended: resume, or extend it
                 self.writers["checkpoint"](self)
         finally:

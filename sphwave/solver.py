@@ -97,6 +97,17 @@ class Solver:
         """The cell list of the current (sorted) particle order."""
         return Neighbours(self.cell, self.cell_start, self.grid.nx, self.grid.nz)
 
+    # -- where the state lives ---------------------------------------------------------------
+    # The CPU solver's state is its host arrays; a GPU solver (cuda/solver.py) keeps its own
+    # on the device. Code outside a step reads the host arrays after `sync_host()` (the
+    # Simulation calls it before its events) and, having written them, calls
+    # `host_changed()`. Both do nothing here.
+    def sync_host(self) -> None:
+        """Make the host arrays (particles, press, out, the pair and cell lists) current."""
+
+    def host_changed(self) -> None:
+        """Note that code outside a step has written the host arrays."""
+
     # -- pieces of a step ---------------------------------------------------------------
     def move_boundaries(self, t: float) -> None:
         """Prescribed motion of the piston particles at time t."""
@@ -195,8 +206,7 @@ class Solver:
         self.rates(visc_rate=False)  # the time step takes it from the rates at n + 1
         self.correct(dt, midpoint)
         if self.damping is not None:
-            damp_velocities(self.particles.pos, self.particles.vel, self.particles.kind,
-                            self.damping, dt)
+            self.damp(dt)
         self.t += dt
         self.steps += 1
         self.dt = dt
@@ -207,6 +217,10 @@ class Solver:
         if not midpoint:
             self.close_density(dt)
         return dt
+
+    def damp(self, dt: float) -> None:
+        p = self.particles
+        damp_velocities(p.pos, p.vel, p.kind, self.damping, dt)
 
     def predict(self, dt: float) -> None:
         p, r = self.particles, self.out

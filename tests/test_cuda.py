@@ -15,6 +15,7 @@ import pytest
 
 cuda = pytest.importorskip("numba.cuda")  # numba-cuda: pip install ".[cuda]"
 
+from conftest import h5_datasets  # noqa: E402
 from test_reference import G, every_effect_patch  # noqa: E402
 
 from sphwave.cuda.rates import compute_rates_cuda  # noqa: E402
@@ -168,3 +169,33 @@ def test_the_gpu_wall_densities_are_the_cpu_ones(open_surface):
                         walls, d_out2)
     assert np.array_equal(d_out2.copy_to_host(), out2)
     assert not np.array_equal(out2, p.rho)  # the open value acted
+
+
+@pytest.mark.filterwarnings("ignore:divide by zero:RuntimeWarning")  # masked pairs, in Python
+def test_a_run_on_the_gpu_is_the_cpu_run(tmp_path):
+    """`sphwave run --device cuda` under the simulator against the CPU run: 4 steps of the
+    plate scene (286 particles, the walls' reset and the filter every 2 steps, the piston
+    moving), events and writers included (the state comes back for them: cuda/solver.py).
+    Measured on this scene (8 steps): positions 3e-17 m and densities 8e-13 kg/m^3 apart,
+    the round-off of rates that agree to 1e-12 of their scale; the bounds below leave a
+    thousandfold margin and are still 1e-11 of dp and 1e-12 of rho0."""
+    from sphwave.cli import main
+    from sphwave.io.vtu import read_pvd, read_vtu
+
+    case = ["cases/solitary_plate.toml", "resolution.dp=0.05", "domain.length=1.2",
+            "plate.start=0.5", "plate.length=0.4", "plate.thickness=0.05", "gauges.x=[1.0]",
+            "physics.filter_every=2", "output.interval=0.002", "--max-steps", "4", "-q"]
+    for device in ("cpu", "cuda"):
+        assert main(["run", *case, "--device", device, "-o", str(tmp_path / device)]) == 0
+    series = [h5_datasets(tmp_path / d / "timeseries.h5") for d in ("cpu", "cuda")]
+    assert sorted(series[0]) == sorted(series[1])
+    for name, a in series[0].items():
+        if a.dtype.kind in "fc":
+            assert np.allclose(series[1][name], a, rtol=1e-9, atol=1e-12), name
+        else:  # counts, flags, names
+            assert np.array_equal(series[1][name], a), name
+    (_, cpu), (_, gpu) = (read_pvd(tmp_path / d / "particles.pvd")[-1] for d in ("cpu", "cuda"))
+    cpu, gpu = read_vtu(cpu), read_vtu(gpu)
+    assert np.abs(gpu.pos - cpu.pos).max() < 1e-12
+    assert np.abs(gpu.rho - cpu.rho).max() < 1e-9
+    assert np.abs(cpu.vel).max() > 0.0  # the piston moved the water

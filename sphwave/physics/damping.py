@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import prange
+from numba import njit, prange
 
 from sphwave.jit import parallel_loop
 from sphwave.particles import FLUID
@@ -31,12 +31,17 @@ class DampingZone(NamedTuple):
 def damp_velocities(pos: np.ndarray, vel: np.ndarray, kind: np.ndarray, zone: DampingZone,
                     dt: float) -> None:
     """v <- v exp(-beta f(x) dt) for the fluid in the zone (f = 1 beyond x1)."""
-    width = zone.x1 - zone.x0
     for i in prange(pos.shape[0]):
-        x = pos[i, 0]
-        if kind[i] != FLUID or x <= zone.x0:
-            continue
-        s = min((x - zone.x0) / width, 1.0)
-        factor = np.exp(-zone.beta * s * s * dt)
-        vel[i, 0] *= factor
-        vel[i, 1] *= factor
+        damp_one(i, pos, vel, kind, zone, dt)
+
+
+@njit(cache=True, inline="always")
+def damp_one(i, pos, vel, kind, zone: DampingZone, dt: float) -> None:
+    """Particle i's relaxation (the CPU loop above and the GPU solver, cuda/solver.py)."""
+    x = pos[i, 0]
+    if kind[i] != FLUID or x <= zone.x0:
+        return
+    s = min((x - zone.x0) / (zone.x1 - zone.x0), 1.0)
+    factor = np.exp(-zone.beta * s * s * dt)
+    vel[i, 0] *= factor
+    vel[i, 1] *= factor
