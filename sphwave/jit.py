@@ -24,12 +24,14 @@ pair (the Fourtakas correction is therefore its own effect, None when not named)
 
 from __future__ import annotations
 
+import atexit
 import importlib
 import logging
 import os
 import pickle
 import subprocess
 import sys
+import threading
 
 from numba import njit
 from numba.core.caching import NullCache
@@ -52,7 +54,7 @@ pair_term = njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 # every later process does. Without a usable cache (Numba's NullCache) it compiles in place.
 
 CHILD = "SPHWAVE_COMPILE_CHILD"
-CHILD_MAIN = "from sphwave.jit import compile_from_stdin; compile_from_stdin()"
+CHILD_MAIN = "from sphwave.jit import serve_compiles; serve_compiles()"
 _log = logging.getLogger("sphwave.jit")
 
 
@@ -79,26 +81,74 @@ def _loading_through_child(dispatcher, load):
     return load_overload
 
 
+class _Compiler:
+    """One child process per process that needs it, kept for every later miss (a first run
+    compiles dozens of loop variants, and a new Python with Numba takes seconds to start).
+    Requests go to its stdin as length-prefixed pickles of (module, qualname, signature);
+    it answers each with one line, "ok" or "fail <why>"."""
+
+    def __init__(self) -> None:
+        self.proc: subprocess.Popen | None = None
+        self.pid = 0  # the process that started it (a forked process starts its own)
+        self.lock = threading.Lock()
+
+    def ask(self, job: bytes) -> str:
+        with self.lock:
+            try:
+                proc = self._running()
+                proc.stdin.write(len(job).to_bytes(8, "little") + job)
+                proc.stdin.flush()
+                reply = proc.stdout.readline().decode(errors="replace").strip()
+            except OSError as err:
+                reply = f"fail {err}"
+            if not reply.startswith("ok"):
+                self.stop()  # the next miss starts a fresh one
+            return reply or "fail the child ended"
+
+    def _running(self) -> subprocess.Popen:
+        if self.proc is None or self.proc.poll() is not None or self.pid != os.getpid():
+            env = {**os.environ, CHILD: "1"}
+            self.proc = subprocess.Popen([sys.executable, "-c", CHILD_MAIN], env=env,
+                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                         stderr=subprocess.DEVNULL)
+            self.pid = os.getpid()
+        return self.proc
+
+    def stop(self) -> None:
+        if self.proc is not None and self.pid == os.getpid():
+            self.proc.kill()
+            self.proc.wait()
+        self.proc = None
+
+
+_compiler = _Compiler()
+atexit.register(_compiler.stop)
+
+
 def compile_in_child(dispatcher, sig) -> bool:
-    """Compile `dispatcher` for `sig` in a new Python process, which saves it to the cache."""
+    """Compile `dispatcher` for `sig` in the child process, which saves it to the cache."""
     func = dispatcher.py_func
     name = f"{func.__module__}.{func.__qualname__}"
     _log.info("compiling %s into Numba's cache in a child process", name)
-    job = pickle.dumps((func.__module__, func.__qualname__, sig))
-    env = {**os.environ, CHILD: "1"}
-    done = subprocess.run([sys.executable, "-c", CHILD_MAIN], input=job, env=env,
-                          capture_output=True, check=False)
-    if done.returncode != 0:
-        _log.warning("compiling %s in a child failed; compiling here:\n%s", name,
-                     done.stderr.decode(errors="replace"))
-    return done.returncode == 0
+    reply = _compiler.ask(pickle.dumps((func.__module__, func.__qualname__, sig)))
+    if reply != "ok":
+        _log.warning("compiling %s in a child failed (%s); compiling here", name, reply)
+    return reply == "ok"
 
 
-def compile_from_stdin() -> None:
-    """The child's side: read (module, qualname, signature) and compile that dispatcher."""
-    module, qualname, sig = pickle.loads(sys.stdin.buffer.read())
-    target = importlib.import_module(module)
-    for part in qualname.split("."):
-        target = getattr(target, part)
-    target.compile(sig)
-
+def serve_compiles() -> None:
+    """The child's side: compile each requested dispatcher for its signature, until stdin
+    closes (its parent ended)."""
+    read, write = sys.stdin.buffer, sys.stdout.buffer
+    while len(head := read.read(8)) == 8:
+        module, qualname, sig = pickle.loads(read.read(int.from_bytes(head, "little")))
+        try:
+            target = importlib.import_module(module)
+            for part in qualname.split("."):
+                target = getattr(target, part)
+            target.compile(sig)
+            answer = "ok"
+        except Exception as err:  # the parent compiles in place and raises Numba's error
+            answer = "fail " + " ".join(f"{type(err).__name__}: {err}".split())
+        write.write(answer.encode() + b"\n")
+        write.flush()
