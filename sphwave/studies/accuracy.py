@@ -82,7 +82,8 @@ def _finish(rows: list[dict], outroot: Path) -> None:
     errors = [k for k in rows[0] if k.endswith("_error") or "_error_" in k]
     for coarse, fine in zip(rows, rows[1:], strict=False):
         for k in errors:
-            fine[f"order_{k}"] = _order(coarse.get(k), fine.get(k), fine["ppd"] / coarse["ppd"])
+            fine[f"order_{k}"] = observed_order(coarse.get(k), fine.get(k),
+                                                fine["ppd"] / coarse["ppd"])
     if len(rows) >= 3:
         for k in values:
             rows[-1][f"richardson_order_{k}"] = richardson_order(
@@ -98,7 +99,9 @@ def _finish(rows: list[dict], outroot: Path) -> None:
     _plot(rows, errors, values, outroot / "accuracy.png")
 
 
-def _order(coarse: float | None, fine: float | None, ratio: float) -> float:
+def observed_order(coarse: float | None, fine: float | None, ratio: float) -> float:
+    """log(coarse / fine) / log(ratio): the order of an error that falls from `coarse` to
+    `fine` as the spacing shrinks by `ratio`; nan unless both are positive."""
     if coarse and fine and coarse > 0 and fine > 0:
         return math.log(coarse / fine) / math.log(ratio)
     return float("nan")

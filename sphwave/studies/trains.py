@@ -119,10 +119,12 @@ def table(rows: list[dict]) -> list[str]:
 
 
 def observed_orders(dp: list[float], err: list[float]) -> list[float]:
-    """p between successive rungs (coarse to fine), log(e_i / e_i+1) / log(dp_i / dp_i+1):
-    the order at which an error that scales as dp^p falls; NaN where an error is not
-    positive (a sign change: the rungs straddle the answer)."""
-    return [math.log(e0 / e1) / math.log(d0 / d1) if e0 > 0.0 and e1 > 0.0 else math.nan
+    """p between successive rungs (coarse to fine), accuracy.observed_order with the ratio
+    dp_i / dp_i+1; NaN where an error is not positive (a sign change: the rungs straddle
+    the answer)."""
+    from sphwave.studies.accuracy import observed_order
+
+    return [observed_order(e0, e1, d0 / d1)
             for d0, d1, e0, e1 in zip(dp, dp[1:], err, err[1:], strict=False)]
 
 
