@@ -36,7 +36,7 @@ from sphwave.probes import (
     sensor_pressures,
     volume_surface,
 )
-from sphwave.runup import face_levels
+from sphwave.runup import face_readings
 from sphwave.scene import Scene, SceneError, load_scene
 from sphwave.scheme import Solids
 from sphwave.sensors import place_sensors
@@ -45,7 +45,8 @@ from sphwave.solver import flume_grid
 UNITS = {"time": "s", "x": "m", "eta": "m", "eta_volume": "m", "points": "m", "pressure": "Pa",
          "sensors": "m", "sensor_pressure": "Pa",
          "velocity_x": "m/s", "velocity_z": "m/s", "force_z": "N/m", "pressure_above": "Pa",
-         "pressure_below": "Pa", "runup": "m", "runup_x": "m"}
+         "pressure_below": "Pa", "runup": "m", "runup_x": "m",
+         "contact": "m", "contact_x": "m"}
 _POINT_COLUMNS = {"pressure": "p", "velocity_x": "u", "velocity_z": "w"}
 _PLATE_COLUMNS = ("force_z", "pressure_above", "pressure_below")
 
@@ -146,8 +147,8 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     sensors (n_s, 2), and their readings, sensor_pressure (n_t, n_s), each averaged over
     `sensor_size` along its face as the run's /probes records them (sensors.py). With
     `runup`, the faces' names, faces (n_f,), and the water's level on each above the still
-    level, runup (n_t, n_f), with where it touches, runup_x, as the run's /runup
-    (runup.py). Units in UNITS."""
+    level, runup (n_t, n_f), with where it touches, runup_x, and the contact reading
+    likewise, contact and contact_x, as the run's /runup (runup.py). Units in UNITS."""
     out = load_output(outdir)
     fl, kern = out.flume, out.kernel
     if plate and fl.plate is None:
@@ -168,7 +169,8 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
     if runup:
         result["faces"] = np.array([f.name for f in fl.runup_faces()])
         result["runup"] = np.empty((n_t, len(result["faces"])))
-        result["runup_x"] = np.empty((n_t, len(result["faces"])))
+        for key in ("runup_x", "contact", "contact_x"):
+            result[key] = np.empty((n_t, len(result["faces"])))
     if plate:
         result |= {key: np.empty(n_t) for key in _PLATE_COLUMNS}
         middle = out.scene.plate.start + 0.5 * out.scene.plate.length
@@ -187,8 +189,9 @@ def extract_gauges(outdir: str | Path, x: Sequence[float],
                                        pts[:, 1])
         if runup:
             fluid = snap.pos[snap.kind == FLUID]
-            z, x_r = face_levels(fluid, fl.runup_faces(piston_x), fl.dp)
-            result["runup"][i], result["runup_x"][i] = z - fl.depth, x_r
+            r = face_readings(fluid, fl.runup_faces(piston_x), fl.dp)
+            result["runup"][i], result["runup_x"][i] = r.z - fl.depth, r.x
+            result["contact"][i], result["contact_x"][i] = r.contact_z - fl.depth, r.contact_x
         if placed:
             result["sensor_pressure"][i] = sensor_pressures(
                 cloud, kern, out.solids.plate, snap.pressure, placed)
@@ -217,8 +220,9 @@ def gauge_columns(result: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]
             cols.append(result[key][:, None])
     if "faces" in result:
         short = [str(f).replace(" ", "_") for f in result["faces"]]
-        names += [f"runup_{f}" for f in short] + [f"runup_x_{f}" for f in short]
-        cols += [result["runup"], result["runup_x"]]
+        for key in ("runup", "runup_x", "contact", "contact_x"):
+            names += [f"{key}_{f}" for f in short]
+            cols.append(result[key])
     return names, np.hstack(cols)
 
 

@@ -20,6 +20,20 @@ of a beach, read a film resting at the still shoreline as up to 1.5 dp of run-up
 (docs/notebook.md, 2026-12-17); the perpendicular distance and the cell's top do not.
 `x` is where the face reaches z_R, next to the particle that sets it (on a beach, the
 shoreline).
+
+The *contact* reading is the highest point of the face within dp/2, along the face, of a
+touching particle's foot (its nearest point on the face): the face's height where the
+water's cells reach it,
+
+    z_C = max over b touching, over |s - s_b| <= dp/2, of z_face(s)   (s: arc length),
+
+the water's edge. On a vertical face it is z_R (the foot of a particle is at its own height);
+on a sloping face it is lower by the thickness of the water at its edge: a film one particle
+thick at a swash tip reads z_R about 1.4 dp above the edge, which is 0.07 d at 20 ppd on the
+1:19.85 beach (docs/notebook.md, 2026-12-20). In still water on a slope z_C stands up to dp
+under h, the wedge thinner than one particle beyond the last one not being represented. So
+z_R is an upper and z_C a lower reading of where water meets a slope, and they close in as
+dp shrinks.
 """
 
 from __future__ import annotations
@@ -39,13 +53,29 @@ class Face(NamedTuple):
     points: np.ndarray
 
 
+class Readings(NamedTuple):
+    """Each face's water level z and where the face reaches it, x, and its contact reading
+    contact_z at contact_x (the module docstring); NaN for a face no particle touches."""
+
+    z: np.ndarray
+    x: np.ndarray
+    contact_z: np.ndarray
+    contact_x: np.ndarray
+
+
 def face_levels(pos: np.ndarray, faces: list[Face], dp: float) -> tuple[np.ndarray, np.ndarray]:
-    """(z, x): the water level z_R on each face and the x where the face reaches it, nearest
-    the highest touching particle (of equally high ones, the furthest along the face: on a
-    beach, the furthest up the slope); NaN for a face no particle touches. `pos` (n, 2)
-    holds the fluid's centres."""
-    z = np.full(len(faces), np.nan)
-    x = np.full(len(faces), np.nan)
+    """(z, x) of `face_readings`: the water level z_R on each face and the x where the face
+    reaches it."""
+    r = face_readings(pos, faces, dp)
+    return r.z, r.x
+
+
+def face_readings(pos: np.ndarray, faces: list[Face], dp: float) -> Readings:
+    """Both readings of each face (`Readings`). z_R's x is the face's point at that height
+    nearest the highest touching particle (of equally high ones, the furthest along the face:
+    on a beach, the furthest up the slope); the contact's x is where the face reaches
+    contact_z, of equal ones the furthest along. `pos` (n, 2) holds the fluid's centres."""
+    out = Readings(*(np.full(len(faces), np.nan) for _ in range(4)))
     for i, face in enumerate(faces):
         lo = face.points.min(axis=0) - dp  # only the particles in the face's box
         hi = face.points.max(axis=0) + dp
@@ -57,12 +87,34 @@ def face_levels(pos: np.ndarray, faces: list[Face], dp: float) -> tuple[np.ndarr
         touch = left & (np.hypot(*(near - foot).T) < dp)
         if not touch.any():
             continue
+        arc = _arc_lengths(face.points)
+        along = arc[k[touch]] + np.hypot(*(foot[touch] - face.points[k[touch]]).T)
         level = near[touch, 1] + 0.5 * dp
-        along = k[touch] + np.hypot(*(foot[touch] - face.points[k[touch]]).T)
         top = np.lexsort((along, level))[-1]  # the highest; of those, the furthest along
-        z[i] = min(level[top], face.points[:, 1].max())
-        x[i] = _crossing(face.points, z[i], foot[touch][top, 0])
-    return z, x
+        out.z[i] = min(level[top], face.points[:, 1].max())
+        out.x[i] = _crossing(face.points, out.z[i], foot[touch][top, 0])
+        out.contact_z[i], out.contact_x[i] = _highest_within(face.points, arc, along, 0.5 * dp)
+    return out
+
+
+def _arc_lengths(points: np.ndarray) -> np.ndarray:
+    """The arc length from the first vertex to each vertex."""
+    return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+
+
+def _highest_within(points: np.ndarray, arc: np.ndarray, along: np.ndarray,
+                    reach: float) -> tuple[float, float]:
+    """(z, x) of the highest point of the polyline within `reach` of any of the arc lengths
+    `along` (of equally high ones, the furthest along). Its height is linear between
+    vertices, so the highest point of each window is one of its two ends or a vertex inside
+    it."""
+    ends = np.clip(np.concatenate([along - reach, along + reach]), 0.0, arc[-1])
+    inside = ((arc[None, :] >= along[:, None] - reach)
+              & (arc[None, :] <= along[:, None] + reach)).any(axis=0)
+    s = np.concatenate([ends, arc[inside]])
+    z = np.interp(s, arc, points[:, 1])
+    best = np.lexsort((s, z))[-1]
+    return float(z[best]), float(np.interp(s[best], arc, points[:, 0]))
 
 
 def _crossing(points: np.ndarray, z: float, near_x: float) -> float:

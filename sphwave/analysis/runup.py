@@ -11,12 +11,18 @@ import h5py
 import numpy as np
 
 
-def face_maxima(outdir: str | Path) -> dict[str, tuple[float, float, float]]:
+def face_maxima(outdir: str | Path, reading: str = "runup"
+                ) -> dict[str, tuple[float, float, float]]:
     """{face name: (largest run-up over the still level (m), its time (s), where (x, m))}
-    from /runup; a face no water ever touched is left out."""
+    from /runup, by the water's top (`reading` "runup") or its contact with the face
+    ("contact"; runup.py); a face no water ever touched is left out, and so is every face
+    for "contact" in a file written before the contact reading was."""
+    where = {"runup": "x", "contact": "contact_x"}[reading]
     with h5py.File(Path(outdir) / "timeseries.h5") as f:
+        if f"runup/{reading}" not in f:
+            return {}
         names = [n.decode() for n in f["runup/faces"][:]]
-        t, runup, x = f["runup/time"][:], f["runup/runup"][:], f["runup/x"][:]
+        t, runup, x = f["runup/time"][:], f[f"runup/{reading}"][:], f[f"runup/{where}"][:]
     out = {}
     for i, name in enumerate(names):
         column = runup[:, i]

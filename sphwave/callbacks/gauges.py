@@ -7,7 +7,7 @@ import numpy as np
 from sphwave.io.timeseries import TimeSeriesFile
 from sphwave.particles import FLUID
 from sphwave.probes import Cloud, free_surface, volume_surface
-from sphwave.runup import face_levels
+from sphwave.runup import face_readings
 
 
 class GaugeSampler:
@@ -33,9 +33,11 @@ class GaugeSampler:
 class RunupProbe:
     """The water level on each solid face that water can run up (runup.py, Flume.runup_faces)
     -> /runup/{time, z, x, runup} (n_t, n_faces), runup = z - h, the height above the
-    still-water level (NaN on a face no water touches), and /runup/faces, their names."""
+    still-water level (NaN on a face no water touches), the contact reading likewise as
+    /runup/{contact_z, contact_x, contact}, and /runup/faces, their names."""
 
-    UNITS = {"time": "s", "x": "m", "z": "m", "runup": "m"}
+    UNITS = {"time": "s", "x": "m", "z": "m", "runup": "m", "contact_z": "m", "contact_x": "m",
+             "contact": "m"}
 
     def __init__(self, flume, series: TimeSeriesFile, schedule) -> None:
         self.series = series
@@ -46,7 +48,7 @@ class RunupProbe:
     def __call__(self, sim) -> None:
         s = sim.solver
         p, fl, g = s.particles, s.flume, s.grid
-        z, x = [], []
+        readings = []
         for face in fl.runup_faces(s.piston_x()):
             # the particles are sorted by cell, column by column: the columns the face spans
             # (and one either side, for those that moved since the sort) are one slice
@@ -55,9 +57,8 @@ class RunupProbe:
             first = s.cell_start[min(max(lo, 0), g.nx) * g.nz]
             last = s.cell_start[min(max(hi + 1, 0), g.nx) * g.nz]
             near = slice(first, last)
-            zi, xi = face_levels(p.pos[near][p.kind[near] == FLUID], [face], fl.dp)
-            z.append(zi[0])
-            x.append(xi[0])
-        z = np.array(z)
-        self.series.append("runup", {"time": s.t, "z": z, "x": np.array(x),
-                                     "runup": z - fl.depth}, self.UNITS)
+            readings.append(face_readings(p.pos[near][p.kind[near] == FLUID], [face], fl.dp))
+        z, x, cz, cx = (np.array([r[j][0] for r in readings]) for j in range(4))
+        self.series.append("runup", {"time": s.t, "z": z, "x": x, "runup": z - fl.depth,
+                                     "contact_z": cz, "contact_x": cx,
+                                     "contact": cz - fl.depth}, self.UNITS)

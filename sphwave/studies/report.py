@@ -507,8 +507,6 @@ def _runup_metrics(outdir: Path, scene: Scene) -> dict:
 
 
 def _runup_table(rows: list[dict]) -> list[str]:
-    from sphwave.studies.accuracy import richardson_order
-
     head = ["H/h", "ppd", "particles", "wall time", "incident crest (kernel / volume)",
             "R/h at the wall (runup probe)", "gauge 1 mm from the wall", "Su & Mirie R/h",
             "probe vs theory", "probe vs theory at the measured crest", "gauge vs theory"]
@@ -523,33 +521,42 @@ def _runup_table(rows: list[dict]) -> list[str]:
                       / r.get("theory_measured_over_h", math.nan) - 1),
              _pct(r.get("gauge_at_wall_over_h", math.nan)
                   / r.get("theory_over_h", math.nan) - 1)] for r in rows]
-    out = _markdown(head, body)
-    for e in sorted({r["H_over_h"] for r in rows}):
-        rungs = sorted((r for r in rows if abs(r["H_over_h"] - e) < 1e-9),
-                       key=lambda r: r["ppd"])
+    return _markdown(head, body) + _order_lines(rows, "H_over_h", "H/h", "R/h", (
+        ("runup_over_h", "the probe"), ("gauge_at_wall_over_h", "the gauge")))
+
+
+def _order_lines(rows: list[dict], group: str, group_label: str, what: str,
+                 readings: tuple[tuple[str, str], ...]) -> list[str]:
+    """For each wave (rows[group]) run at three resolutions, a line per reading (key,
+    label): its values at the three rungs, the observed order and Richardson's limit."""
+    from sphwave.studies.accuracy import richardson_order
+
+    out = []
+    for e in sorted({r[group] for r in rows}):
+        rungs = sorted((r for r in rows if abs(r[group] - e) < 1e-9), key=lambda r: r["ppd"])
         if len(rungs) != 3:
             continue
-        for key, label in (("runup_over_h", "the probe"), ("gauge_at_wall_over_h",
-                                                            "the gauge")):
+        ppds = " / ".join(str(r["ppd"]) for r in rungs)
+        for key, label in readings:
             v = [r.get(key, math.nan) for r in rungs]
             p = richardson_order(v, [r["ppd"] for r in rungs])
             text = (f"order {p:.2f}, limit {v[2] + (v[2] - v[1]) / (2.0**p - 1.0):.4f}"
                     if math.isfinite(p) and p > 0 else
                     f"order {p:.2f}, the differences do not shrink" if math.isfinite(p)
                     else "the differences change sign or vanish")
-            out += ["", f"H/h = {e:.2f}, {label}: R/h {' / '.join(f'{x:.4f}' for x in v)} "
-                    f"at 10 / 20 / 40 ppd; {text}."]
+            out += ["", f"{group_label} = {e:.2f}, {label}: {what} "
+                    f"{' / '.join(f'{x:.4f}' for x in v)} at {ppds} ppd; {text}."]
     return out
 
 
 def _beach(outroot: Path) -> list[RunSpec]:
     """cases/solitary_beach.toml with the walls near the surface from their ghosts
-    (physics.wall_surface = "ghost"): the breaking wave H/d = 0.2 at 20 and 40 ppd, and the
-    non-breaking H/d = 0.04 at 40 ppd (its wave 1.6 spacings tall)."""
+    (physics.wall_surface = "ghost"): the breaking wave H/d = 0.2 at 10, 20 and 40 ppd (2, 4
+    and 8 spacings tall), and the non-breaking H/d = 0.04 at 40 ppd (1.6 spacings tall)."""
     return [_wave_rung("cases/solitary_beach.toml", big, ppd, outroot / "beach",
                        {"H_over_d": big / 0.2, "ppd": ppd}, _beach_metrics,
                        ("physics.wall_surface=ghost",))
-            for big, ppd in ((0.04, 20), (0.04, 40), (0.008, 40))]
+            for big, ppd in ((0.04, 10), (0.04, 20), (0.04, 40), (0.008, 40))]
 
 
 def _beach_metrics(outdir: Path, scene: Scene) -> dict:
@@ -557,22 +564,28 @@ def _beach_metrics(outdir: Path, scene: Scene) -> dict:
     from sphwave.theory.solitary import synolakis_breaking_runup, synolakis_runup
 
     d, big = scene.domain.depth, scene.wavemaker.height
-    bed = face_maxima(outdir).get("sloping bed", (math.nan, math.nan, math.nan))
+    none = (math.nan, math.nan, math.nan)
+    bed = face_maxima(outdir).get("sloping bed", none)
+    edge = face_maxima(outdir, "contact").get("sloping bed", none)
     law = (synolakis_runup(big, d, 19.85) if big / d < 0.044
            else synolakis_breaking_runup(big, d))
     return {"runup_over_d": bed[0] / d, "runup_time": bed[1], "shoreline_x": bed[2],
+            "contact_over_d": edge[0] / d, "contact_time": edge[1], "contact_x": edge[2],
             "law_over_d": law / d, "wave_in_spacings": big / scene.resolution.dp}
 
 
 def _beach_table(rows: list[dict]) -> list[str]:
-    head = ["H/d", "ppd", "wave height in spacings", "particles", "wall time", "R/d (probe)",
-            "Synolakis R/d", "ours vs law", "highest edge at x"]
+    head = ["H/d", "ppd", "wave height in spacings", "particles", "wall time",
+            "R/d, water's top (probe)", "R/d, contact (probe)", "Synolakis R/d",
+            "ours vs law (top / contact)", "highest edge at x (contact)"]
     body = [[f"{r['H_over_d']:.2f}", r["ppd"], f"{r.get('wave_in_spacings', math.nan):.1f}",
              f"{r['particles']:,}", _wall(r), f"{r.get('runup_over_d', math.nan):.3f}",
-             f"{r.get('law_over_d', math.nan):.3f}",
-             _pct(r.get("runup_over_d", math.nan) / r.get("law_over_d", math.nan) - 1),
-             f"{r.get('shoreline_x', math.nan):.3f} m"] for r in rows]
-    return _markdown(head, body)
+             f"{r.get('contact_over_d', math.nan):.3f}", f"{r.get('law_over_d', math.nan):.3f}",
+             _pct(r.get("runup_over_d", math.nan) / r.get("law_over_d", math.nan) - 1) + " / "
+             + _pct(r.get("contact_over_d", math.nan) / r.get("law_over_d", math.nan) - 1),
+             f"{r.get('contact_x', math.nan):.3f} m"] for r in rows]
+    return _markdown(head, body) + _order_lines(rows, "H_over_d", "H/d", "R/d", (
+        ("runup_over_d", "the water's top"), ("contact_over_d", "the contact")))
 
 
 def _flume_figures(specs: list[RunSpec], rows: list[dict], folder: Path) -> list:
