@@ -128,6 +128,23 @@ def test_the_ladder_gives_a_limit_only_for_a_positive_order():
         text.split("by the kernel sum")[1].split("\n")[0]
 
 
+def test_the_beach_ladder_s_orders_recover_a_known_order_once_per_wave():
+    """R = 0.4 - 0.8 / ppd^1.5 at 10 / 20 / 40 ppd gives order 1.50 and the limit 0.4000 for
+    each reading; an H/d that differs by round-off between rows (0.04 / 0.2 and 0.2) is one
+    wave, one line per reading (the lines came twice when the wave was keyed by the float)."""
+    from sphwave.studies.report import _beach_table
+
+    rows = [{"H_over_d": hd, "ppd": n, "particles": 1, "wall_s": 1.0,
+             "wave_in_spacings": 1.0, "law_over_d": 0.435, "contact_x": 8.0,
+             "runup_over_d": 0.4 - 0.8 / n**1.5, "contact_over_d": 0.3 - 0.8 / n**1.5}
+            for hd, n in ((0.04 / 0.2, 10), (0.2, 20), (0.04 / 0.2, 40))]
+    text = "\n".join(_beach_table(rows))
+    assert text.count("H/d = 0.20, the water's top: R/d") == 1
+    assert text.count("H/d = 0.20, the contact: R/d") == 1
+    assert "at 10 / 20 / 40 ppd; order 1.50, limit 0.4000." in text
+    assert "at 10 / 20 / 40 ppd; order 1.50, limit 0.3000." in text
+
+
 def test_a_run_whose_metrics_failed_gets_nan_cells_not_a_keyerror():
     """Issue 37: the tables read their metric columns by key; a row whose metrics failed
     (only the standard columns and a message) read a KeyError. Now every part's table

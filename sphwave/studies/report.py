@@ -532,7 +532,7 @@ def _order_lines(rows: list[dict], group: str, group_label: str, what: str,
     from sphwave.studies.accuracy import richardson_order
 
     out = []
-    for e in sorted({r[group] for r in rows}):
+    for e in sorted({round(r[group], 9) for r in rows}):  # one line per wave, not per float
         rungs = sorted((r for r in rows if abs(r[group] - e) < 1e-9), key=lambda r: r["ppd"])
         if len(rungs) != 3:
             continue
