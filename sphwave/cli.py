@@ -307,7 +307,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="also the plate's vertical force and the pressures above and "
                              "below its middle (as the run's /plate)")
     gauges.add_argument("--runup", action="store_true",
-                        help="also the highest water on each solid face (as the run's /runup)")
+                        help="also the highest water on each solid face and where it meets "
+                        "the face (as the run's /runup: runup_*, contact_*)")
     gauges.add_argument("--sensor", type=float, nargs="+", metavar="X Z", default=[],
                         help="pressure sensors on solid faces (x z pairs, m; as [probes])")
     gauges.add_argument("--sensor-size", type=float, default=0.0, metavar="M",
