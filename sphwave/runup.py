@@ -28,10 +28,10 @@ water's cells reach it,
     z_C = max over b touching, over |s - s_b| <= dp/2, of z_face(s)   (s: arc length),
 
 the water's edge. On a vertical face it is z_R (the foot of a particle is at its own height);
-on a sloping face it is lower by the thickness of the water at its edge: a film one particle
-thick at a swash tip reads z_R about 1.4 dp above the edge, which is 0.07 d at 20 ppd on the
-1:19.85 beach (docs/notebook.md, 2026-12-20). In still water on a slope z_C stands up to dp
-under h, the wedge thinner than one particle beyond the last one not being represented. So
+on a sloping face it is lower by the thickness of the water at its edge (on the 1:19.85
+beach 1.0-1.3 dp at a swash tip: docs/method.md, Run-up). In still water on a slope z_C
+stands up to 1.5 dp under h (about dp on the beach case's lattice), the wedge thinner than
+one particle beyond the last one not being represented. So
 z_R is an upper and z_C a lower reading of where water meets a slope, and they close in as
 dp shrinks.
 """

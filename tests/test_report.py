@@ -143,6 +143,14 @@ def test_the_beach_ladder_s_orders_recover_a_known_order_once_per_wave():
     assert text.count("H/d = 0.20, the contact: R/d") == 1
     assert "at 10 / 20 / 40 ppd; order 1.50, limit 0.4000." in text
     assert "at 10 / 20 / 40 ppd; order 1.50, limit 0.3000." in text
+    # at a refinement ratio of 1.5 the limit is still the one the values tend to
+    for r, n in zip(rows, (10, 15, 22.5), strict=True):
+        r["ppd"], r["runup_over_d"] = n, 0.4 - 0.8 / n**1.5
+        r["contact_over_d"] = math.nan  # an older file: no contact reading
+    text = "\n".join(_beach_table(rows))
+    assert "at 10 / 15 / 22.5 ppd; order 1.50, limit 0.4000." in text
+    assert "the contact: R/d nan / nan / nan at 10 / 15 / 22.5 ppd; a rung has no reading." \
+        in text
 
 
 def test_a_run_whose_metrics_failed_gets_nan_cells_not_a_keyerror():

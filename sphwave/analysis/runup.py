@@ -15,8 +15,8 @@ def face_maxima(outdir: str | Path, reading: str = "runup"
                 ) -> dict[str, tuple[float, float, float]]:
     """{face name: (largest run-up over the still level (m), its time (s), where (x, m))}
     from /runup, by the water's top (`reading` "runup") or its contact with the face
-    ("contact"; runup.py); a face no water ever touched is left out, and so is every face
-    for "contact" in a file written before the contact reading was."""
+    ("contact"; runup.py); a face no water ever touched is left out, and every face where
+    the file has no such reading (no /runup, or no contact reading: written before it was)."""
     where = {"runup": "x", "contact": "contact_x"}[reading]
     with h5py.File(Path(outdir) / "timeseries.h5") as f:
         if f"runup/{reading}" not in f:

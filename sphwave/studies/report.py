@@ -528,7 +528,8 @@ def _runup_table(rows: list[dict]) -> list[str]:
 def _order_lines(rows: list[dict], group: str, group_label: str, what: str,
                  readings: tuple[tuple[str, str], ...]) -> list[str]:
     """For each wave (rows[group]) run at three resolutions, a line per reading (key,
-    label): its values at the three rungs, the observed order and Richardson's limit."""
+    label): its values at the three rungs, the observed order and Richardson's limit at the
+    rungs' refinement ratio."""
     from sphwave.studies.accuracy import richardson_order
 
     out = []
@@ -537,10 +538,12 @@ def _order_lines(rows: list[dict], group: str, group_label: str, what: str,
         if len(rungs) != 3:
             continue
         ppds = " / ".join(str(r["ppd"]) for r in rungs)
+        ratio = rungs[1]["ppd"] / rungs[0]["ppd"]
         for key, label in readings:
             v = [r.get(key, math.nan) for r in rungs]
             p = richardson_order(v, [r["ppd"] for r in rungs])
-            text = (f"order {p:.2f}, limit {v[2] + (v[2] - v[1]) / (2.0**p - 1.0):.4f}"
+            text = ("a rung has no reading" if not all(map(math.isfinite, v)) else
+                    f"order {p:.2f}, limit {v[2] + (v[2] - v[1]) / (ratio**p - 1.0):.4f}"
                     if math.isfinite(p) and p > 0 else
                     f"order {p:.2f}, the differences do not shrink" if math.isfinite(p)
                     else "the differences change sign or vanish")

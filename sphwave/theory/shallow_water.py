@@ -30,7 +30,10 @@ WET = 1e-4  # m: the shoreline is the last cell at least this deep
 
 
 class ShallowWaterRunup(NamedTuple):
-    """The run's largest shoreline height over the still level, runup (m), at t_runup (s);
+    """The run's largest shoreline height over the still level, runup (m), at t_runup (s):
+    the surface in the last cell at least WET deep, where the water meets the bed if the
+    surface runs on flat from there (the bed at that cell's centre would read up to
+    dx / cot_beta low);
     the surface's envelope (m above the still level) over the cells' centres x (m); and the
     shoreline's history: time, its x and its velocity (each (n_steps,))."""
 
@@ -131,7 +134,8 @@ def solitary_runup(height: float, depth: float, cot_beta: float, toe: float, t_e
         times.append(t)
         shore_x.append(x[last])
         shore_u.append(hu[last] / max(h[last], DRY))
-        if bed[last] - depth > best:
-            best, t_best = bed[last] - depth, t
+        level = h[last] + bed[last] - depth  # the surface at the shoreline's cell
+        if level > best:
+            best, t_best = level, t
     return ShallowWaterRunup(best, t_best, x, envelope, np.array(times), np.array(shore_x),
                              np.array(shore_u))
