@@ -30,7 +30,7 @@ water's cells reach it,
 the water's edge. On a vertical face it is z_R (the foot of a particle is at its own height);
 on a sloping face it is lower by the thickness of the water at its edge (on the 1:19.85
 beach 1.0-1.3 dp at a swash tip: docs/method.md, Run-up). In still water on a slope z_C
-stands up to 1.5 dp under h (about dp on the beach case's lattice), the wedge thinner than
+stands up to 1.5 dp under h (0.48-0.50 dp on the beach case's lattices), the wedge thinner than
 one particle beyond the last one not being represented. So
 z_R is an upper and z_C a lower reading of where water meets a slope, and they close in as
 dp shrinks.
