@@ -63,13 +63,6 @@ class Readings(NamedTuple):
     contact_x: np.ndarray
 
 
-def face_levels(pos: np.ndarray, faces: list[Face], dp: float) -> tuple[np.ndarray, np.ndarray]:
-    """(z, x) of `face_readings`: the water level z_R on each face and the x where the face
-    reaches it."""
-    r = face_readings(pos, faces, dp)
-    return r.z, r.x
-
-
 def face_readings(pos: np.ndarray, faces: list[Face], dp: float) -> Readings:
     """Both readings of each face (`Readings`). z_R's x is the face's point at that height
     nearest the highest touching particle (of equally high ones, the furthest along the face:

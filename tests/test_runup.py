@@ -13,7 +13,7 @@ import pytest
 from sphwave.build import build_geometry
 from sphwave.cli import main
 from sphwave.particles import FLUID
-from sphwave.runup import Face, face_levels, face_readings
+from sphwave.runup import Face, face_readings
 from sphwave.scene import load_scene, scene_from_dict
 
 DP = 0.01
@@ -157,17 +157,17 @@ def test_a_sheet_on_a_slope_reads_its_top_whatever_its_thickness(layers):
 
 def test_a_sheet_on_a_wall_reads_its_top_and_nothing_off_or_behind_the_face_counts():
     column = np.array([[2.0 - 0.5 * DP, 0.005 + DP * k] for k in range(15)])
-    z, _ = face_levels(column, [WALL], DP)
+    z = face_readings(column, [WALL], DP).z
     assert z[0] == pytest.approx(column[-1, 1] + 0.5 * DP, abs=1e-12)
     # a higher particle just beyond one spacing off the face, or behind it, is not touching
     off = np.vstack([column, [[2.0 - 1.001 * DP, 0.25]], [[2.0 + 0.5 * DP, 0.28]]])
-    z_off, _ = face_levels(off, [WALL], DP)
+    z_off = face_readings(off, [WALL], DP).z
     assert z_off[0] == z[0]
     # the same particle at 0.999 dp touches
     near = np.vstack([column, [[2.0 - 0.999 * DP, 0.25]]])
-    assert face_levels(near, [WALL], DP)[0][0] == pytest.approx(0.25 + 0.5 * DP, abs=1e-12)
+    assert face_readings(near, [WALL], DP)[0][0] == pytest.approx(0.25 + 0.5 * DP, abs=1e-12)
     # nothing near: NaN
-    assert math.isnan(face_levels(column + [-0.1, 0.0], [WALL], DP)[0][0])
+    assert math.isnan(face_readings(column + [-0.1, 0.0], [WALL], DP)[0][0])
 
 
 def test_random_clouds_agree_with_the_brute_force_reading():
