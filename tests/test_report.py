@@ -194,3 +194,14 @@ def test_the_lobovsky_case_s_sensors_are_the_experiment_s():
     assert all(x == scene.domain.length for x, _ in scene.probes.points)
     assert exp[0.003][0] == pytest.approx(3.1164, abs=1e-4)
     assert all(lo < median < hi for median, lo, hi in exp.values())
+
+
+def test_the_focused_row_sets_the_crest_beside_second_order_theory():
+    """The trains table gives the crest over the linear sum, theory's over it, and ours
+    against theory's: 1.0234 / 1.0582 - 1 = -3.3 %."""
+    from sphwave.studies.trains import table
+
+    row = {"run": "focused", "kind": "focused", "particles": 20676, "wall_s": 843.0,
+           "x": 4.0, "crest": 1.0234, "crest_second_order": 1.0582, "lag": -0.015}
+    text = "\n".join(table([row]))
+    assert "| 1.0234 | 1.0582 | -3.3 % | -0.015 |" in text

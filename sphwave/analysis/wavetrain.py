@@ -11,7 +11,8 @@ after 1 / df (theory/spectra.py): its window is one such repeat, from x / c_g + 
 Tp on, over which Hm0 = 4 std(eta) has no sampling scatter, and Tp is Young's weighted
 peak of that window's periodogram, whose bins are the components themselves. Three gauges give the
 incident and reflected waves (Mansard & Funke) and Kr; a focused group, its largest crest
-at the gauge nearest the focus.
+at the gauge nearest the focus, beside the linear sum and the linear sum with its bound
+second order (theory/second_order.py), which the first-order paddle's group should carry.
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ from sphwave.analysis.waves import (
 )
 from sphwave.scene import SceneError, piston_motion
 from sphwave.theory.linear import stokes_second_harmonic, wavenumber
-from sphwave.theory.spectra import components
+from sphwave.theory.second_order import elevation
+from sphwave.theory.spectra import components, newwave
 
 TRAINS = ("regular", "irregular", "focused")
 
@@ -92,8 +94,21 @@ def wave_metrics(outdir: str | Path, periods: tuple[float, float] = (5.0, 15.0),
         top = int(np.nanargmax(eta[:, j]))
         out["focus"] = {"x": float(x[j]), "crest": float(eta[top, j]),
                         "time": float(t[top]), "linear_crest": w.crest,
-                        "focus_t": w.focus_t, "focus_x": w.focus_x}
+                        "focus_t": w.focus_t, "focus_x": w.focus_x,
+                        "second_order_crest": second_order_crest(w, depth, g, float(x[j]))}
     return out
+
+
+def second_order_crest(w, depth: float, gravity: float, x: float) -> float:
+    """The largest eta1 + eta2 at x within a peak period of focus_t of the focused group's
+    linear components (theory/spectra.newwave) and their bound waves
+    (theory/second_order.py), sampled at Tp / 2000."""
+    f, a = newwave(w.crest, w.period, w.gamma, w.components)
+    omega = 2.0 * np.pi * f
+    k = wavenumber(omega, depth, gravity)
+    t = w.focus_t + w.period * np.linspace(-1.0, 1.0, 4001)
+    eta1, eta2 = elevation(a, omega, omega * w.focus_t - k * w.focus_x, depth, x, t, gravity)
+    return float((eta1 + eta2).max())
 
 
 def _window(t: np.ndarray, xj: float, cg: float, period: float, first: float, last: float
@@ -218,5 +233,6 @@ def summary(m: dict) -> str:
                          f"the target {r['target_height']:.4g} m, per unit reflected)")
     if fo := m.get("focus"):
         lines.append(f"  focus: largest crest {fo['crest']:.4g} m at t = {fo['time']:.4g} s "
-                     f"(x = {fo['x']:g}); linear {fo['linear_crest']:g} m at {fo['focus_t']:g} s")
+                     f"(x = {fo['x']:g}); linear {fo['linear_crest']:g} m at {fo['focus_t']:g} s, "
+                     f"with the bound second order {fo['second_order_crest']:.4g} m")
     return "\n".join(lines)

@@ -73,6 +73,7 @@ def metrics(outdir: Path, scene: Scene) -> dict:
                 "record_periods": m["repeat"] / m["period"]}
     if f := m.get("focus"):
         row |= {"x": f["x"], "crest": f["crest"] / f["linear_crest"],
+                "crest_second_order": f["second_order_crest"] / f["linear_crest"],
                 "lag": (f["time"] - f["focus_t"]) / m["period"]}
     return row
 
@@ -110,10 +111,14 @@ def table(rows: list[dict]) -> list[str]:
     foc = [r for r in rows if r.get("kind") == "focused"]
     if foc:
         out += ["", *_markdown(["run", "particles", "wall time", "gauge x",
-                                "largest crest / linear sum", "its time - focus_t (Tp)"],
+                                "largest crest / linear sum", "second-order theory / linear",
+                                "ours vs second order", "its time - focus_t (Tp)"],
                                [[r["run"], f"{r['particles']:,}", _wall(r),
                                  f"{r.get('x', math.nan):g} m",
                                  f"{r.get('crest', math.nan):.4f}",
+                                 f"{r.get('crest_second_order', math.nan):.4f}",
+                                 _pct(r.get("crest", math.nan)
+                                      / r.get("crest_second_order", math.nan) - 1),
                                  f"{r.get('lag', math.nan):+.3f}"] for r in foc])]
     return out
 
