@@ -69,9 +69,13 @@ def test_the_transfer_functions_solve_the_second_order_problem(mult, kappa):
     """In intermediate depth (kh from 0.24 to 3.6): the sum and difference waves of the
     formula equal a direct solution of the perturbation equations, to round-off."""
     depth = 0.3
+    assert mult == sorted(mult)  # the difference mode's phase below takes k_j > k_i
     amps, phases = [0.01, 0.007][: len(mult)], [0.3, 1.1][: len(mult)]
     k = np.array(mult) * kappa
     b_plus, b_minus = transfer(k, depth)
+    # elevation() reads both triangles: they must agree
+    assert np.array_equal(b_plus, b_plus.T) and np.allclose(b_minus, b_minus.T, rtol=1e-14,
+                                                            atol=0.0)
     for (i, j, sign), got in _bound_modes(mult, amps, phases, depth, kappa).items():
         if sign == 1:  # the double sum holds a pair twice, a component with itself once
             want = ((1 if i == j else 2) * amps[i] * amps[j] * b_plus[i, j]
@@ -99,9 +103,9 @@ def test_deep_water_is_longuet_higgins():
     k = np.array([4.0, 7.0, 11.0])
     b_plus, b_minus = transfer(k, depth=50.0)
     km, kn = k[:, None], k[None, :]
-    assert np.allclose(b_plus, (km + kn) / 4.0, rtol=1e-12)
+    assert np.allclose(b_plus, (km + kn) / 4.0, rtol=1e-12, atol=0.0)
     off = ~np.eye(3, dtype=bool)
-    assert np.allclose(b_minus[off], (-np.abs(km - kn) / 4.0)[off], rtol=1e-12)
+    assert np.allclose(b_minus[off], (-np.abs(km - kn) / 4.0)[off], rtol=1e-12, atol=0.0)
 
 
 def test_elevation_is_the_double_sum():
@@ -143,3 +147,20 @@ def test_a_one_component_group_crests_at_stokes_height():
     kh = k * depth
     a2 = crest**2 * k * math.cosh(kh) * (2.0 + math.cosh(2.0 * kh)) / (4.0 * math.sinh(kh) ** 3)
     assert second_order_crest(w, depth, G, 4.0) == pytest.approx(crest + a2, rel=1e-9)
+
+
+def test_the_focused_group_crests_at_the_focus_with_its_bound_waves():
+    """cases/focused_group.toml's group: at the focus every component's phase is 0, so
+    eta1 + eta2 there is A + sum_mn a_m a_n (B+_mn + B-_mn) (a plain double loop), and no
+    time within a peak period has more; a group whose phases ran the other way would not
+    focus (its largest eta1 + eta2 is about 0.74 A)."""
+    from sphwave.theory.spectra import newwave
+
+    depth, w = 0.3, SimpleNamespace(crest=0.03, period=1.3, gamma=3.3, components=32,
+                                    focus_t=12.0, focus_x=4.0)
+    f, a = newwave(w.crest, w.period, w.gamma, w.components)
+    b_plus, b_minus = transfer(np.array([_wavenumber(2.0 * math.pi * fi, depth) for fi in f]),
+                               depth)
+    want = w.crest + sum(a[m] * a[n] * (b_plus[m, n] + b_minus[m, n])
+                         for m in range(len(a)) for n in range(len(a)))
+    assert second_order_crest(w, depth, G, w.focus_x) == pytest.approx(want, rel=1e-9)

@@ -12,7 +12,8 @@ Tp on, over which Hm0 = 4 std(eta) has no sampling scatter, and Tp is Young's we
 peak of that window's periodogram, whose bins are the components themselves. Three gauges give the
 incident and reflected waves (Mansard & Funke) and Kr; a focused group, its largest crest
 at the gauge nearest the focus, beside the linear sum and the linear sum with its bound
-second order (theory/second_order.py), which the first-order paddle's group should carry.
+second-order waves (theory/second_order.py). The paddle is first order, so it also sheds
+free second-order waves that theory leaves out.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from sphwave.analysis.waves import (
     split,
     zero_crossing_waves,
 )
-from sphwave.scene import SceneError, piston_motion
+from sphwave.scene import SceneError, Wavemaker, piston_motion
 from sphwave.theory.linear import stokes_second_harmonic, wavenumber
 from sphwave.theory.second_order import elevation
 from sphwave.theory.spectra import components, newwave
@@ -99,7 +100,7 @@ def wave_metrics(outdir: str | Path, periods: tuple[float, float] = (5.0, 15.0),
     return out
 
 
-def second_order_crest(w, depth: float, gravity: float, x: float) -> float:
+def second_order_crest(w: Wavemaker, depth: float, gravity: float, x: float) -> float:
     """The largest eta1 + eta2 at x within a peak period of focus_t of the focused group's
     linear components (theory/spectra.newwave) and their bound waves
     (theory/second_order.py), sampled at Tp / 2000."""
