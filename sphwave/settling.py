@@ -23,16 +23,17 @@ from sphwave.solver import Solver
 
 
 class VelocityDamping:
-    """After every step, v <- v / (1 + dt / tau) for the fluid."""
+    """After every step, v <- v / (1 + dt / tau) for the fluid, where the solver keeps its
+    state (`on_device`: the Simulation need not bring a GPU's state back for it)."""
+
+    on_device = True
 
     def __init__(self, tau: float) -> None:
         self.schedule = IterationInterval(1)
         self.tau = tau
 
     def __call__(self, sim: Simulation) -> None:
-        p = sim.solver.particles
-        p.vel[p.kind == FLUID] /= 1.0 + sim.solver.dt / self.tau
-        sim.solver.host_changed()
+        sim.solver.damp_fluid(1.0 + sim.solver.dt / self.tau)
 
 
 def settle(solver: Solver, duration: float, tau: float,

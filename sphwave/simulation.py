@@ -5,7 +5,10 @@
     sim.callbacks["gauges"] = GaugeSampler(x, series, schedule=TimeInterval(0.01))
     sim.run()
 
-Steps are shortened so that every TimeInterval lands exactly. Writers are closed (their
+Before the events due at a step the solver's host arrays are made current (a GPU solver
+keeps its state on the device), unless each of them says `on_device = True`: it acts through
+the solver's own methods (settling's damping). Steps are shortened so that every
+TimeInterval lands exactly. Writers are closed (their
 files flushed) however the run ends, so nothing already computed is lost.
 """
 
@@ -51,7 +54,7 @@ class Simulation:
 
     def _fire(self) -> None:
         due = [e for e in self._events() if e.schedule.due(self.t, self.steps)]
-        if due:
+        if any(not getattr(e, "on_device", False) for e in due):
             self.solver.sync_host()  # events read (and a few write) the host arrays
         for event in due:
             event(self)

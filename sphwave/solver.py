@@ -120,6 +120,11 @@ class Solver:
     def host_changed(self) -> None:
         """Note that code outside a step has written the host arrays."""
 
+    def damp_fluid(self, divisor: float) -> None:
+        """v <- v / divisor for the fluid (settling.py), where the state lives."""
+        p = self.particles
+        p.vel[p.kind == FLUID] /= divisor
+
     # -- pieces of a step ---------------------------------------------------------------
     def move_boundaries(self, t: float) -> None:
         """Prescribed motion of the piston particles at time t."""

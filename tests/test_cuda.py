@@ -199,3 +199,47 @@ def test_a_run_on_the_gpu_is_the_cpu_run(tmp_path):
     assert np.abs(gpu.pos - cpu.pos).max() < 1e-12
     assert np.abs(gpu.rho - cpu.rho).max() < 1e-9
     assert np.abs(cpu.vel).max() > 0.0  # the piston moved the water
+
+
+@pytest.mark.filterwarnings("ignore:divide by zero:RuntimeWarning")  # masked pairs, in Python
+def test_settling_stays_on_the_gpu(monkeypatch):
+    """Damped settling (settling.py) on the GPU is the CPU's, and it damps on the device:
+    the state goes up at its start and comes back at its end, and between only where the
+    pair list is rebuilt on the host (before, every settling step brought it back and sent
+    it up again). It fails if the damping acts on host arrays
+    the device does not see, or if the Simulation brings the state back for it."""
+    from sphwave.build import build_solver
+    from sphwave.cuda.solver import CudaSolver
+    from sphwave.scene import load_scene
+    from sphwave.settling import settle
+
+    scene = load_scene("cases/solitary_plate.toml", [
+        "resolution.dp=0.05", "domain.length=1.2", "plate.start=0.5", "plate.length=0.4",
+        "plate.thickness=0.05", "gauges.x=[1.0]"])
+    counts = {"up": 0, "down": 0, "sorts": 0}
+    upload, sync, sort = CudaSolver._upload, CudaSolver.sync_host, CudaSolver.sort
+
+    def counted_sort(self):  # the pair list is built on the host (cuda/solver.py)
+        counts["sorts"] += 1
+        sort(self)
+
+    def counted_upload(self):
+        counts["up"] += 1
+        upload(self)
+
+    def counted_sync(self):
+        counts["down"] += 0 if self._host_current else 1
+        sync(self)
+
+    monkeypatch.setattr(CudaSolver, "_upload", counted_upload)
+    monkeypatch.setattr(CudaSolver, "sync_host", counted_sync)
+    monkeypatch.setattr(CudaSolver, "sort", counted_sort)
+    cpu, gpu = build_solver(scene, "cpu"), build_solver(scene, "cuda")
+    for s in (cpu, gpu):
+        assert settle(s, 1.0, 0.05, max_steps=6) == 6
+    # up at the start and after the fluid is stopped, back at the end, and both at a sort
+    assert counts["up"] == 2 + counts["sorts"] and counts["down"] == 1 + counts["sorts"]
+    gpu.sync_host()
+    assert np.abs(gpu.particles.pos - cpu.particles.pos).max() < 1e-12
+    assert np.abs(gpu.particles.rho - cpu.particles.rho).max() < 1e-9
+    assert np.abs(cpu.particles.pos - build_solver(scene).particles.pos).max() > 0.0

@@ -8,7 +8,8 @@ the rates and the pair list stay on the device between steps.
 
 What still runs on the host: the cell sort and the pair list (`sort`), every few hundred
 steps when the skin is used up: the state comes back, is sorted by solver.Solver.sort, and
-goes up again. And the piston's X(t) and U(t), two numbers a step.
+goes up again. And the piston's X(t) and U(t), two numbers a step. Settling's damping runs
+here too (`damp_fluid`), so a settling step brings nothing back.
 
 The host arrays (`particles`, `press`, `out`, ...) are made current by `sync_host()`, which
 the Simulation calls before its events and at the end of a run; code that writes them calls
@@ -26,7 +27,7 @@ from sphwave.cuda import densities, integrate
 from sphwave.cuda.rates import THREADS, blocks, compute_rates_cuda, on_device
 from sphwave.forces import PairData, Rates
 from sphwave.neighbors import Neighbours, PairList, moved_one
-from sphwave.particles import MOVING
+from sphwave.particles import FLUID, MOVING
 from sphwave.physics import damping
 from sphwave.physics.filters import MLSFilter
 from sphwave.solver import Solver
@@ -66,6 +67,14 @@ def _moved(pos, since, distance, out):
 @cuda.reduce
 def _most(a, b):
     return max(a, b)
+
+
+@cuda.jit
+def _divide_fluid(vel, kind, divisor):
+    i = cuda.grid(1)
+    if i < vel.shape[0] and kind[i] == FLUID:
+        vel[i, 0] /= divisor
+        vel[i, 1] /= divisor
 
 
 @cuda.jit
@@ -134,6 +143,12 @@ class CudaSolver(Solver):
         n = self.particles.n
         _place[blocks(n), THREADS](d.pos, d.vel, d.pos0, d.kind, piston.motion.position(t),
                                    piston.motion.velocity(t))
+
+    def damp_fluid(self, divisor: float) -> None:
+        """Settling's damping on the device: without it every settling step brought the
+        state back and sent it up again."""
+        d = self._on_device()
+        _divide_fluid[blocks(self.particles.n), THREADS](d.vel, d.kind, divisor)
 
     def sort(self) -> None:
         """solver.Solver.sort on the host, the state brought back first and sent up after."""
