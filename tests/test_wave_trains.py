@@ -149,3 +149,40 @@ def test_the_absorbing_paddle_is_corrected_only_when_named_and_resumes_exactly(t
     assert np.abs(a["absorption/du"]).max() > 0.0  # it corrected the paddle
     for name in a:
         assert np.array_equal(a[name], b[name], equal_nan=a[name].dtype.kind == "f"), name
+
+
+def test_the_absorber_hands_on_the_wave_as_it_reaches_the_face():
+    """A wave coming back, eta = A cos(omega t + k x), read at x_r = 0.06 m at uneven steps:
+    the delay line gives the paddle the wave at its face, A cos(omega t), to within linear
+    interpolation's error (dt^2 omega^2 A / 8 for the largest step); the reading itself
+    would lead it by k x_r = 0.2 rad, 0.2 A. Nothing before the first reading's lag.
+    (The delay line's own test: the callback reads at 4h and delays by 4h / c.)"""
+    from sphwave.callbacks.absorption import ActiveAbsorption
+
+    a, omega, x_r = 0.03, 2.0 * math.pi / 1.26, 0.06
+    k = _wavenumber(omega, 0.3)
+    lag = x_r * k / omega
+    line = ActiveAbsorption(None, None, None)
+    rng = np.random.default_rng(3)
+    t, worst, lead = 0.0, 0.0, 0.0
+    steps = rng.uniform(2e-4, 8e-4, 4000)
+    for dt in steps:
+        t += dt
+        got = line._delayed(t, a * math.cos(omega * t + k * x_r), lag)
+        if t < lag:
+            assert got == 0.0
+            continue
+        worst = max(worst, abs(got - a * math.cos(omega * t)))
+        lead = max(lead, abs(a * math.cos(omega * t + k * x_r) - a * math.cos(omega * t)))
+    assert worst <= steps.max() ** 2 * omega**2 * a / 8.0
+    assert lead > 0.15 * a  # what the delay takes away
+    assert line._t[-1] - line._t[0] <= lag + steps.max()  # no older readings kept
+
+
+def _wavenumber(omega: float, depth: float) -> float:
+    """omega^2 = g k tanh kh by bisection."""
+    lo, hi = 1e-9, 1e3
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if 9.81 * mid * math.tanh(mid * depth) < omega**2 else (lo, mid)
+    return 0.5 * (lo + hi)

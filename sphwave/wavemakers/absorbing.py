@@ -6,8 +6,10 @@ wave eta_R arriving at the paddle is absorbed when the paddle moves with it, at 
 velocity that would make that wave, U = -(omega / m1(kh)) eta_R (theory/linear.py: a
 stroke amplitude e makes a = m1 e, in phase with the velocity omega e). In shallow water
 omega / m1 -> sqrt(g / h), the classic AWAS gain; here it is taken at the (peak) period,
-which is exact for a regular wave. eta_R is the measured surface a kernel support in front
-of the face, minus the wave the paddle means to make there (HarmonicPiston.surface).
+which is exact for a regular wave. eta_R is the measured surface two kernel supports in
+front of the face, minus the wave the paddle means to make there (HarmonicPiston.surface),
+delayed by the time a wave coming back takes from there to the face
+(callbacks/absorption.py).
 
 The correction is integrated step by step, X = X_target + dX. Two guards keep the paddle
 from drifting off its mean position, as every active absorber needs (a steady bias of the
@@ -48,6 +50,12 @@ class AbsorbingPiston:
         """omega / m1(kh) (1/s) at the tuned period."""
         omega = 2.0 * math.pi / self.period
         return omega / piston_transfer(wavenumber(omega, self.depth, self.gravity) * self.depth)
+
+    @property
+    def celerity(self) -> float:
+        """omega / k (m/s) at the tuned period: how fast a wave coming back travels."""
+        omega = 2.0 * math.pi / self.period
+        return omega / wavenumber(omega, self.depth, self.gravity)
 
     @property
     def reach(self) -> float:
