@@ -32,3 +32,15 @@ def h5_datasets(path) -> dict[str, np.ndarray]:
         f.visititems(lambda n, o: found.__setitem__(n, o[()])
                      if isinstance(o, h5py.Dataset) else None)
     return found
+
+
+def wavenumber_by_bisection(omega: float, depth: float, gravity: float = 9.81) -> float:
+    """k with omega^2 = g k tanh kh, by bisection: a reference independent of
+    theory/linear.py's Newton iteration."""
+    import math
+
+    lo, hi = 1e-9, 1e3
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if gravity * mid * math.tanh(mid * depth) < omega**2 else (lo, mid)
+    return 0.5 * (lo + hi)

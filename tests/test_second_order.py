@@ -8,6 +8,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from conftest import wavenumber_by_bisection
 
 from sphwave.analysis.wavetrain import second_order_crest
 from sphwave.theory.second_order import elevation, transfer
@@ -117,7 +118,7 @@ def test_elevation_is_the_double_sum():
     phase = rng.uniform(0.0, 2.0 * np.pi, 6)
     t = np.linspace(0.0, 3.0, 7)
     eta1, eta2 = elevation(a, omega, phase, depth, x, t, G)
-    k = np.array([_wavenumber(w, depth) for w in omega])
+    k = np.array([wavenumber_by_bisection(w, depth) for w in omega])
     b_plus, b_minus = transfer(k, depth)
     for it, ti in enumerate(t):
         psi = k * x - omega * ti + phase
@@ -128,14 +129,6 @@ def test_elevation_is_the_double_sum():
         assert eta2[it] == pytest.approx(want, rel=1e-12, abs=1e-16)
 
 
-def _wavenumber(omega: float, depth: float) -> float:
-    """omega^2 = g k tanh kh by bisection (independent of theory/linear.py's Newton)."""
-    lo, hi = 1e-9, 1e3
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if G * mid * math.tanh(mid * depth) < omega**2 else (lo, mid)
-    return 0.5 * (lo + hi)
-
 
 def test_a_one_component_group_crests_at_stokes_height():
     """A 'group' of one component crests at a + Stokes' a2, at the focus."""
@@ -143,7 +136,7 @@ def test_a_one_component_group_crests_at_stokes_height():
     w = SimpleNamespace(crest=crest, period=period, gamma=3.3, components=1, focus_t=12.0,
                         focus_x=4.0)
     (f,), _ = components(period, 1)  # one component, at 2.5 fp (spectra.BAND)
-    k = _wavenumber(2.0 * math.pi * f, depth)
+    k = wavenumber_by_bisection(2.0 * math.pi * f, depth)
     kh = k * depth
     a2 = crest**2 * k * math.cosh(kh) * (2.0 + math.cosh(2.0 * kh)) / (4.0 * math.sinh(kh) ** 3)
     assert second_order_crest(w, depth, G, 4.0) == pytest.approx(crest + a2, rel=1e-9)
@@ -159,8 +152,8 @@ def test_the_focused_group_crests_at_the_focus_with_its_bound_waves():
     depth, w = 0.3, SimpleNamespace(crest=0.03, period=1.3, gamma=3.3, components=32,
                                     focus_t=12.0, focus_x=4.0)
     f, a = newwave(w.crest, w.period, w.gamma, w.components)
-    b_plus, b_minus = transfer(np.array([_wavenumber(2.0 * math.pi * fi, depth) for fi in f]),
-                               depth)
+    k = np.array([wavenumber_by_bisection(2.0 * math.pi * fi, depth) for fi in f])
+    b_plus, b_minus = transfer(k, depth)
     want = w.crest + sum(a[m] * a[n] * (b_plus[m, n] + b_minus[m, n])
                          for m in range(len(a)) for n in range(len(a)))
     assert second_order_crest(w, depth, G, w.focus_x) == pytest.approx(want, rel=1e-9)

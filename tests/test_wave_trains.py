@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import h5_datasets
+from conftest import h5_datasets, wavenumber_by_bisection
 
 from sphwave.build import build_solver
 from sphwave.particles import FIXED, FLUID, MOVING
@@ -160,7 +160,7 @@ def test_the_absorber_hands_on_the_wave_as_it_reaches_the_face():
     from sphwave.callbacks.absorption import ActiveAbsorption
 
     a, omega, x_r = 0.03, 2.0 * math.pi / 1.26, 0.06
-    k = _wavenumber(omega, 0.3)
+    k = wavenumber_by_bisection(omega, 0.3)
     lag = x_r * k / omega
     line = ActiveAbsorption(None, None, None)
     rng = np.random.default_rng(3)
@@ -177,12 +177,3 @@ def test_the_absorber_hands_on_the_wave_as_it_reaches_the_face():
     assert worst <= steps.max() ** 2 * omega**2 * a / 8.0
     assert lead > 0.15 * a  # what the delay takes away
     assert line._t[-1] - line._t[0] <= lag + steps.max()  # no older readings kept
-
-
-def _wavenumber(omega: float, depth: float) -> float:
-    """omega^2 = g k tanh kh by bisection."""
-    lo, hi = 1e-9, 1e3
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if 9.81 * mid * math.tanh(mid * depth) < omega**2 else (lo, mid)
-    return 0.5 * (lo + hi)

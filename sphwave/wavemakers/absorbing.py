@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 from sphwave.theory.linear import piston_transfer, wavenumber
 from sphwave.wavemakers.harmonic import HarmonicPiston
@@ -45,17 +46,21 @@ class AbsorbingPiston:
     t_n: float = 0.0
     mean: float = 0.0  # the running mean of eta_R (m)
 
+    @cached_property
+    def _k(self) -> float:
+        """The wavenumber at the tuned period, solved once (gain and celerity are read
+        every step)."""
+        return wavenumber(2.0 * math.pi / self.period, self.depth, self.gravity)
+
     @property
     def gain(self) -> float:
         """omega / m1(kh) (1/s) at the tuned period."""
-        omega = 2.0 * math.pi / self.period
-        return omega / piston_transfer(wavenumber(omega, self.depth, self.gravity) * self.depth)
+        return 2.0 * math.pi / self.period / piston_transfer(self._k * self.depth)
 
     @property
     def celerity(self) -> float:
         """omega / k (m/s) at the tuned period: how fast a wave coming back travels."""
-        omega = 2.0 * math.pi / self.period
-        return omega / wavenumber(omega, self.depth, self.gravity)
+        return 2.0 * math.pi / self.period / self._k
 
     @property
     def reach(self) -> float:
