@@ -169,4 +169,4 @@ def build_solver(scene: Scene, device: str = "cpu") -> Solver:
     scheme = scheme_from_scene(scene, h, eos.c0)._replace(repulsion=repulsion_of(scene, flume))
     return cls(particles, flume, make_kernel(scene.physics.kernel, h), eos, scheme,
                solids_of(flume, fl.rho0), scene.time.cfl, scene.time.density_update,
-               damping=damping_of(scene))
+               damping=damping_of(scene), precision=res.precision)

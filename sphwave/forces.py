@@ -31,7 +31,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from sphwave.jit import FASTMATH, pair_term, parallel_loop
+from sphwave.jit import FASTMATH, pair_term, parallel_loop, typed
 from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
 from sphwave.neighbors import PairList
 from sphwave.particles import FLUID
@@ -57,7 +57,9 @@ class PairData(NamedTuple):
     """Per-particle values the pair loop reads, one flat array each (structure of arrays):
     position and velocity components, rho, p/rho^2, mass, volume m/rho, fluid (1.0 or 0.0),
     repels (1.0 for a kind with the Lennard-Jones force), and for a thin plate each
-    particle's zone and the zones that see it (physics/plate.py)."""
+    particle's zone and the zones that see it (physics/plate.py). The positions are always
+    float64; the other floats are float64 or float32 (sphwave/precision.py): the loop takes
+    each pair's difference of positions in float64 and the rest in the data's precision."""
 
     x: np.ndarray
     z: np.ndarray
@@ -73,9 +75,12 @@ class PairData(NamedTuple):
     seen: np.ndarray
 
     @staticmethod
-    def empty(n: int) -> PairData:
-        f = [np.empty(n) for _ in range(10)]
-        return PairData(*f, np.zeros(n, dtype=np.int32), np.zeros(n, dtype=np.int32))
+    def empty(n: int, dtype: type = np.float64) -> PairData:
+        """Arrays for n particles: the positions float64, the other values in `dtype`
+        (sphwave/precision.py)."""
+        f = [np.empty(n, dtype=dtype) for _ in range(8)]
+        return PairData(np.empty(n), np.empty(n), *f, np.zeros(n, dtype=np.int32),
+                        np.zeros(n, dtype=np.int32))
 
 
 def compute_rates(pos, vel, rho, press, mass, kind, pairs: PairList, kern: Kernel,
@@ -164,6 +169,10 @@ def rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start,
         visc_rate[a] = vmax
 
 
+# A pair list index `& NON_NEGATIVE` is the index (every index is < 2^31), but known to be
+# non-negative: Numba then needs no wraparound for a negative index and LLVM gathers with
+# 32-bit indices (measured 2026-12-20, docs/notebook.md).
+NON_NEGATIVE = np.uint32(0x7FFFFFFF)
 RATE_UNIT = 2.0**-40  # m/s: the viscous rate's resolution in its integer maximum
 RATE_MAX = 2.0**22  # m/s: larger rates (a blown-up run) count as this
 
@@ -193,8 +202,10 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
     sees (all, without a thin plate), and the largest viscous rate (the time-step rule's s_a)
     over those within the support. Beyond it (the list's skin) every term is exactly 0."""
     h = kern.h
-    supp2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
+    supp2 = typed(h, 4.0) * h * h
+    eta2 = typed(h, 0.01) * h * h
+    zero = typed(h, 0.0)
+    one = typed(h, 1.0)
     zone_a = zone_[a]
     xa = x[a]
     za = z[a]
@@ -202,19 +213,19 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
     wa = w[a]
     rho_a = rho[a]
     pa = p_rho2[a]
-    ax = 0.0
-    az = 0.0
-    dr = 0.0
-    xu = 0.0
-    xw = 0.0
+    ax = zero
+    az = zero
+    dr = zero
+    xu = zero
+    xw = zero
     vmax = 0  # in units of RATE_UNIT (_larger_rate)
     for j in range(near.shape[0]):  # an index loop: LLVM vectorises it, not an iterator
-        b = near[j]
-        dx = xa - x[b]
-        dz = za - z[b]
+        b = near[j] & NON_NEGATIVE
+        dx = typed(h, xa - x[b])  # float64 positions, the difference in the data's precision
+        dz = typed(h, za - z[b])
         r2 = dx * dx + dz * dz
         r = np.sqrt(r2)
-        see = seen_weight(plate, seen[b], zone_a)
+        see = typed(h, seen_weight(plate, seen[b], zone_a))
         f = kernel_dwdr_over_r(kern, r) * see
         gx = f * dx
         gz = f * dz
@@ -225,17 +236,17 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
         r_dot_gw = dx * gx + dz * gz
         r2eta = r2 + eta2
         rho_sum = rho_a + rho_b
-        shared = 1.0 / (rho_sum * r2eta)  # one division for the two reciprocals
+        shared = one / (rho_sum * r2eta)  # one division for the two reciprocals
         inv_r2eta = rho_sum * shared
         inv_rho_sum = r2eta * shared
         v_dot_r = du * dx + dw * dz
-        vmax = _larger_rate(track, vmax, h * v_dot_r * inv_r2eta, r2 < supp2 and see == 1.0)
+        vmax = _larger_rate(track, vmax, h * v_dot_r * inv_r2eta, r2 < supp2 and see == one)
         pf = -mb * (pa + p_rho2[b])
         pf += artificial_term(artificial, mb, inv_rho_sum, v_dot_r, inv_r2eta)
         # each term from 0, then one add per accumulator (measured: no faster than adding
         # each term in turn; kept because it reads as the sum it is)
-        rx, rz = repulsion_term(repulsion, 0.0, 0.0, rep[b] * see, r2, dx, dz)
-        lx, lz = laminar_term(laminar, 0.0, 0.0, mb, inv_rho_sum, r_dot_gw, inv_r2eta, du, dw)
+        rx, rz = repulsion_term(repulsion, zero, zero, rep[b] * see, r2, dx, dz)
+        lx, lz = laminar_term(laminar, zero, zero, mb, inv_rho_sum, r_dot_gw, inv_r2eta, du, dw)
         ax += pf * gx + rx + lx
         az += pf * gz + rz + lz
         fb = fluid[b]
@@ -254,12 +265,12 @@ def _boundary_sum(a, near, x, z, u, w, m, zone_, seen, kern, plate):
     za = z[a]
     ua = u[a]
     wa = w[a]
-    dr = 0.0
+    dr = typed(ua, 0.0)
     for j in range(near.shape[0]):
-        b = near[j]
-        dx = xa - x[b]
-        dz = za - z[b]
-        f = kernel_dwdr_over_r(kern, np.sqrt(dx * dx + dz * dz)) * seen_weight(plate, seen_a,
-                                                                                zone_[b])
+        b = near[j] & NON_NEGATIVE
+        dx = typed(ua, xa - x[b])
+        dz = typed(ua, za - z[b])
+        f = kernel_dwdr_over_r(kern, np.sqrt(dx * dx + dz * dz)) * typed(
+            ua, seen_weight(plate, seen_a, zone_[b]))
         dr += m[b] * f * ((ua - u[b]) * dx + (wa - w[b]) * dz)
     return dr

@@ -33,14 +33,32 @@ import subprocess
 import sys
 import threading
 
+import numpy as np
 from numba import njit
+from numba.core import types
 from numba.core.caching import NullCache
+from numba.extending import overload
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 # a pair term: not inlined at Numba's level (inlining there happens before the None branch
 # is pruned), inlined by LLVM, which sees a small leaf function
 pair_term = njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+
+
+def typed(like, value):
+    """`value` in the floating type of `like`: a float32 `like` gives a float32 constant.
+    Numba types a literal such as 2.0 as float64 and promotes float32 x float64 to float64,
+    so a pair term written with bare literals would compute in float64 whatever its inputs;
+    written `typed(q, 2.0)` it computes in the precision of its data (forces.py)."""
+    return value
+
+
+@overload(typed, target="generic")
+def _typed(like, value):
+    if isinstance(like, types.Float) and like.bitwidth == 32:
+        return lambda like, value: np.float32(value)
+    return lambda like, value: value
 
 
 

@@ -15,6 +15,8 @@ from typing import NamedTuple
 
 from numba import njit
 
+from sphwave.jit import typed
+
 CUBIC = 0
 WENDLAND = 1
 KERNEL_IDS = {"cubic": CUBIC, "wendland": WENDLAND}
@@ -44,27 +46,28 @@ def make_kernel(name: str, h: float) -> Kernel:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def kernel_w(kern: Kernel, r: float) -> float:
-    """W(r, h); 0 for r >= 2h."""
+    """W(r, h); 0 for r >= 2h. In the precision of `kern` and r (jit.typed)."""
     q = r / kern.h
     if kern.kind == CUBIC:
-        t = max(2.0 - q, 0.0)
-        inner = 1.0 - 1.5 * q * q + 0.75 * q * q * q
-        outer = 0.25 * t * t * t
-        return kern.alpha * (inner if q < 1.0 else outer)
-    t = max(1.0 - 0.5 * q, 0.0)
-    return kern.alpha * t * t * t * t * (2.0 * q + 1.0)
+        t = max(typed(q, 2.0) - q, typed(q, 0.0))
+        inner = typed(q, 1.0) - typed(q, 1.5) * q * q + typed(q, 0.75) * q * q * q
+        outer = typed(q, 0.25) * t * t * t
+        return kern.alpha * (inner if q < typed(q, 1.0) else outer)
+    t = max(typed(q, 1.0) - typed(q, 0.5) * q, typed(q, 0.0))
+    return kern.alpha * t * t * t * t * (typed(q, 2.0) * q + typed(q, 1.0))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def kernel_dwdr_over_r(kern: Kernel, r: float) -> float:
     """(dW/dr) / r, so that grad_a W_ab = (r_a - r_b) * this. Finite as r -> 0; 0 for
-    r >= 2h."""
+    r >= 2h. In the precision of `kern` and r (jit.typed)."""
     q = r / kern.h
     h2 = kern.h * kern.h
     if kern.kind == CUBIC:
-        t = max(2.0 - q, 0.0)
-        inner = -3.0 + 2.25 * q  # d/dq f = -3q + 9/4 q^2, over q h^2
-        outer = -0.75 * t * t / max(q, 1.0)  # (max: q < 1 takes `inner`; no 1/0 to select)
-        return kern.alpha * (inner if q < 1.0 else outer) / h2
-    t = max(1.0 - 0.5 * q, 0.0)  # d/dq f = -5 q (1 - q/2)^3
-    return -kern.alpha * 5.0 * t * t * t / h2
+        t = max(typed(q, 2.0) - q, typed(q, 0.0))
+        inner = typed(q, -3.0) + typed(q, 2.25) * q  # d/dq f = -3q + 9/4 q^2, over q h^2
+        # (max: q < 1 takes `inner`; no 1/0 to select)
+        outer = typed(q, -0.75) * t * t / max(q, typed(q, 1.0))
+        return kern.alpha * (inner if q < typed(q, 1.0) else outer) / h2
+    t = max(typed(q, 1.0) - typed(q, 0.5) * q, typed(q, 0.0))  # d/dq f = -5 q (1 - q/2)^3
+    return -kern.alpha * typed(q, 5.0) * t * t * t / h2

@@ -193,6 +193,9 @@ class Resolution:
                        "domain.depth and domain.length (and column.width)")
     coefh: float = _float(2.0, ">= 0.5", "<= 3", doc="smoothing length h = coefh dp; "
                           "the kernel reaches 2h")
+    precision: str = _choice("float64", "float64", "float32", doc="the pair loop's data "
+                             "and arithmetic; positions, time and the state stay float64 "
+                             "(\"Precision\" in docs/method.md)")
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ from sphwave.physics.boundary import (
 from sphwave.physics.damping import DampingZone, damp_velocities
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
+from sphwave.precision import PRECISIONS, in_precision
 from sphwave.scheme import Scheme, Solids
 
 
@@ -59,6 +60,7 @@ class Solver:
     density_update: str = "verlet"  # or "midpoint", the seed's Eq. 12 (integrate.py)
     damping: DampingZone | None = None  # velocities relaxed after each step (None: not named)
     skin: float = 0.1  # of h: the pair list's reach beyond the support (neighbors.PairList)
+    precision: str = "float64"  # of the pair loop's data: "float64" or "float32" (precision.py)
     t: float = 0.0
     steps: int = 0
     dt: float = 0.0
@@ -71,7 +73,12 @@ class Solver:
         n = p.n
         self.press = np.empty(n)
         self.out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
-        self._work = PairData.empty(n)
+        dtype = PRECISIONS[self.precision]
+        self._work = PairData.empty(n, dtype)
+        # what the pair loop takes, in its precision (gravity stays float64: it is added to
+        # the float64 rates after the loop)
+        self.pair_kernel = in_precision(self.kernel, dtype)
+        self.pair_scheme = in_precision(self.scheme, dtype)._replace(gravity=self.scheme.gravity)
         self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)
@@ -159,7 +166,8 @@ class Solver:
         tait_pressure(self.eos, p.rho, self.press)
         mass, vel = self._walls_seen() if self._mirrored else (p.mass, p.vel)
         compute_rates(p.pos, vel, p.rho, self.press, mass, p.kind, self.pairs,
-                      self.kernel, self.scheme, self.solids, self.out, self._work, visc_rate)
+                      self.pair_kernel, self.pair_scheme, self.solids, self.out, self._work,
+                      visc_rate)
 
     @property
     def _mirrored(self) -> bool:

@@ -50,6 +50,34 @@ def test_the_gpu_rates_are_the_cpu_loops(visc_rate):
     assert np.abs(gpu.acc[fluid, 1] + G).max() > 0.0 and np.abs(gpu.drho).max() > 0.0
 
 
+def test_the_gpu_rates_in_float32_are_the_cpu_loops():
+    """`resolution.precision = "float32"` on the GPU: the same float32 pair data and typed
+    constants (sphwave/precision.py). Each side is within 100 eps32 of the sum of a rate's
+    terms' magnitudes of the exact rates of its rounded inputs (test_precision.py), so the
+    two are within twice that of each other."""
+    from test_precision import BOUND, _in_float32, _rates
+
+    from sphwave.precision import in_precision
+
+    args, pairs, kern, scheme, solids, ref = every_effect_patch()
+    args, kern, scheme = _in_float32(args, kern, scheme)
+    cpu = _rates(args, pairs, kern, scheme, solids, np.float32)
+    n = len(args[2])
+    on = cuda.to_device
+    dev = Rates(*(on(np.zeros_like(a)) for a in cpu))
+    work = PairData(*(on(a) for a in PairData.empty(n, np.float32)))
+    scheme32 = in_precision(scheme, np.float32)._replace(gravity=scheme.gravity)
+    compute_rates_cuda(*(on(a) for a in args), PairList(*(on(a) for a in pairs)),
+                       in_precision(kern, np.float32), scheme32, solids, dev, work)
+    gpu = Rates(*(a.copy_to_host() for a in dev))
+    scales = {"acc": np.stack([ref["ax"][1], ref["az"][1]], axis=1),
+              "drho": ref["drho"][1], "xsph": np.stack([ref["xu"][1], ref["xw"][1]], axis=1)}
+    for name, scale in scales.items():
+        diff = np.abs(getattr(gpu, name) - getattr(cpu, name))
+        assert np.all(diff <= 2 * BOUND * np.maximum(scale, 1e-30)), name
+    assert np.abs(gpu.drho).max() > 0.0
+
+
 def random_state(n: int = 500, seed: int = 11):
     """Fluid, wall (FIXED) and piston particles with random positions, velocities, densities
     on both sides of rho0 (some walls below it: the floor's clamp acts) and rates."""
@@ -243,3 +271,23 @@ def test_settling_stays_on_the_gpu(monkeypatch):
     assert np.abs(gpu.particles.pos - cpu.particles.pos).max() < 1e-12
     assert np.abs(gpu.particles.rho - cpu.particles.rho).max() < 1e-9
     assert np.abs(cpu.particles.pos - build_solver(scene).particles.pos).max() > 0.0
+
+
+@pytest.mark.filterwarnings("ignore:divide by zero:RuntimeWarning")  # masked pairs, in Python
+@pytest.mark.filterwarnings("ignore:overflow:RuntimeWarning")  # (r0/r)^12 of a masked pair
+def test_the_gpu_checks_crest_rows_compare_each_precision(tmp_path, monkeypatch):
+    """The GPU check's crest item (sphwave/cuda/check.py) on a 286-particle plate scene for
+    a few steps under the simulator: one row per precision, float64 matching the CPU to its
+    round-off (the run above: 1e-12), float32 within the check's own goal of 0.2 % of H."""
+    import re
+
+    from sphwave.cuda import check
+
+    monkeypatch.setattr(check, "CREST_CASE", [
+        "cases/solitary_plate.toml", "resolution.dp=0.05", "domain.length=1.2",
+        "plate.start=0.5", "plate.length=0.4", "plate.thickness=0.05", "gauges.x=[1.0]",
+        "gauges.interval=0.001", "time.end=0.004", "output.vtu=false"])
+    rows = check.crest_rows(tmp_path, ["float64", "float32"])
+    assert len(rows) == 2 and "float64" in rows[0] and "float32" in rows[1]
+    diffs = [float(re.search(r"difference ([0-9.]+) % of H", r).group(1)) for r in rows]
+    assert diffs[0] <= 0.001 and diffs[1] <= 0.2, rows

@@ -125,7 +125,7 @@ def test_write_resolved_fills_defaults(tmp_path: Path) -> None:
     out = tmp_path / "resolved.toml"
     write_resolved(scene_from_dict({"gauges": {"x": [5]}}), out)
     data = tomllib.loads(out.read_text())
-    assert data["resolution"] == {"dp": 0.02, "coefh": 2.0}
+    assert data["resolution"] == {"dp": 0.02, "coefh": 2.0, "precision": "float64"}
     assert data["gauges"] == {"x": [5.0], "interval": 0.01}
     assert "plate" not in data and "wavemaker" not in data
     write_resolved(Scene(), out)  # overwrite in place

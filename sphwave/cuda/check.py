@@ -2,12 +2,14 @@
 
 In under ten minutes it prints, as a Markdown table for docs/validation.md:
 1. `bench` on the GPU at about 0.2, 1 and 4 million particles (the standard flume, spacings
-   that divide its depth): particle-steps/s, and the ratio to a CPU figure (--cpu-rate, by
-   default the 2-core AMD EPYC's 2.4 M particle-steps/s at dp = 0.02 m, 2026-12-17/18);
+   that divide its depth), in float64 and float32 (`resolution.precision`, --precision):
+   particle-steps/s, and the ratio to a CPU figure (--cpu-rate, by default the 2-core AMD
+   EPYC's 2.4 M particle-steps/s at dp = 0.02 m, 2026-12-17/18);
 2. the main job (cases/solitary_plate.toml) and, when given (--dualsphysics), the
    DualSPHysics scene, on the GPU, to a shortened end (--end), with their wall times;
-3. the crests of a short flume run on the GPU against the same run on this machine's CPU:
-   the largest eta at each gauge and when, the difference in units of H (goal: 0.2 %).
+3. the crests of a short flume run on the GPU, in each precision, against the same run in
+   float64 on this machine's CPU: the largest eta at each gauge and when, the difference in
+   units of H (goal: 0.2 %).
 Each item is run on its own; one that fails prints its error and the next goes on.
 """
 
@@ -29,14 +31,15 @@ CREST_CASE = ["cases/solitary_flume_short.toml", "resolution.dp=0.02", "time.end
               "output.vtu=false"]
 
 
-def bench_rows(cpu_rate: float, steps: int) -> list[str]:
+def bench_rows(cpu_rate: float, steps: int, precision: str) -> list[str]:
     from sphwave.bench import run_benchmark
 
     rows = []
     for label, dp in BENCH_DP.items():
-        r = run_benchmark([dp], steps, device="cuda")[0]
+        r = run_benchmark([dp], steps, overrides=[f"resolution.precision={precision}"],
+                          device="cuda")[0]
         rate = r["particle_steps_per_s"]
-        rows.append(f"| bench, {label} | {r['particles']:,} | {r['wall_s']:.2f} s for "
+        rows.append(f"| bench, {label}, {precision} | {r['particles']:,} | {r['wall_s']:.2f} s for "
                     f"{steps} steps | {rate / 1e6:.1f} M | {rate / cpu_rate:.0f}x |")
     return rows
 
@@ -58,6 +61,35 @@ def crests(out: Path) -> tuple[np.ndarray, np.ndarray]:
     return eta.max(axis=0), t[k]
 
 
+def crest_rows(tmp: Path, precisions: list[str]) -> list[str]:
+    """The crest comparison (item 3), one row per GPU precision."""
+    from sphwave.scene import load_scene
+
+    rows = []
+    try:
+        cpu_out = tmp / "crest_cpu"
+        cpu_wall = timed_run(CREST_CASE[0], CREST_CASE[1:], "cpu", cpu_out)[0]
+        cpu_eta, cpu_t = crests(cpu_out)
+    except Exception:
+        traceback.print_exc()
+        return rows
+    height = load_scene(CREST_CASE[0], CREST_CASE[1:]).wavemaker.height
+    for precision in precisions:
+        try:
+            out = tmp / f"crest_cuda_{precision}"
+            case = [*CREST_CASE[1:], f"resolution.precision={precision}"]
+            wall = timed_run(CREST_CASE[0], case, "cuda", out)[0]
+            eta, t = crests(out)
+            d_eta = np.abs(eta - cpu_eta).max() / height
+            d_t = np.abs(t - cpu_t).max()
+            rows.append(f"| crests, flume to 3 s: GPU {precision} {wall:.1f} s, CPU float64 "
+                        f"{cpu_wall:.1f} s | | largest crest difference {100 * d_eta:.3f} % "
+                        f"of H, {1e3 * d_t:.1f} ms | | |")
+        except Exception:
+            traceback.print_exc()
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cpu-rate", type=float, default=2.4e6,
@@ -65,6 +97,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--steps", type=int, default=100, help="bench steps (default 100)")
     ap.add_argument("--end", type=float, default=2.0, help="end of the scene runs (s)")
     ap.add_argument("--dualsphysics", help="the DualSPHysics scene (TOML) to time too")
+    ap.add_argument("--precision", nargs="+", choices=["float64", "float32"],
+                    default=["float64", "float32"], help="pair-loop precisions to bench and "
+                    "to compare crests in (default: both)")
     args = ap.parse_args(argv)
     from sphwave.cuda.solver import gpu_available
 
@@ -73,10 +108,11 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     lines = ["| item | particles | wall time | particle-steps/s | vs CPU |",
              "|---|---:|---:|---:|---:|"]
-    try:
-        lines += bench_rows(args.cpu_rate, args.steps)
-    except Exception:
-        traceback.print_exc()
+    for precision in args.precision:
+        try:
+            lines += bench_rows(args.cpu_rate, args.steps, precision)
+        except Exception:
+            traceback.print_exc()
     scenes = [("main job", "cases/solitary_plate.toml")]
     if args.dualsphysics:
         scenes.append(("DualSPHysics scene", args.dualsphysics))
@@ -88,22 +124,7 @@ def main(argv: list[str] | None = None) -> int:
                 lines.append(f"| {label}, to {args.end} s | {n:,} | {wall:.1f} s | | |")
             except Exception:
                 traceback.print_exc()
-        try:
-            found = {}
-            for device in ("cpu", "cuda"):
-                out = Path(tmp) / f"crest_{device}"
-                found[device] = (timed_run(CREST_CASE[0], CREST_CASE[1:], device, out)[0],
-                                 *crests(out))
-            from sphwave.scene import load_scene
-
-            height = load_scene(CREST_CASE[0], CREST_CASE[1:]).wavemaker.height
-            d_eta = np.abs(found["cuda"][1] - found["cpu"][1]).max() / height
-            d_t = np.abs(found["cuda"][2] - found["cpu"][2]).max()
-            lines.append(f"| crests, flume to 3 s: GPU {found['cuda'][0]:.1f} s, CPU "
-                         f"{found['cpu'][0]:.1f} s | | largest crest difference "
-                         f"{100 * d_eta:.3f} % of H, {1e3 * d_t:.1f} ms | | |")
-        except Exception:
-            traceback.print_exc()
+        lines += crest_rows(Path(tmp), args.precision)
     print("\n".join(lines))
     return 0
 

@@ -125,7 +125,7 @@ class CudaSolver(Solver):
             setattr(d, name, cuda.to_device(np.ascontiguousarray(getattr(self, name))))
         d.out = Rates(*(cuda.to_device(a) for a in self.out))
         d.pairs = PairList(cuda.to_device(self.pairs.start), cuda.to_device(self.pairs.nbr))
-        d.work = PairData(*(cuda.device_array_like(a) for a in PairData.empty(n)))
+        d.work = PairData(*(cuda.device_array_like(a) for a in self._work))
         d.scratch = cuda.device_array(n)
         d.flags = cuda.device_array(n, dtype=np.int64)
         d.surface_walls = cuda.to_device(np.flatnonzero(self._near_surface))
@@ -164,8 +164,9 @@ class CudaSolver(Solver):
             self.sort()
             d = self._on_device()
         integrate.tait_pressure(self.eos, d.rho, d.press)
-        compute_rates_cuda(d.pos, d.vel, d.rho, d.press, d.mass, d.kind, d.pairs, self.kernel,
-                           self.scheme, self.solids, d.out, d.work, visc_rate)
+        compute_rates_cuda(d.pos, d.vel, d.rho, d.press, d.mass, d.kind, d.pairs,
+                           self.pair_kernel, self.pair_scheme, self.solids, d.out, d.work,
+                           visc_rate)
 
     def _neighbours(self) -> Neighbours:
         d = self._on_device()

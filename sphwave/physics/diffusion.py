@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from sphwave.jit import pair_term
+from sphwave.jit import pair_term, typed
 
 
 class MolteniColagrossi(NamedTuple):
@@ -44,11 +44,11 @@ def molteni_colagrossi_term(diff: MolteniColagrossi | None, hydro: FourtakasCorr
     """The diffusion term of the fluid pair (a, b) in drho_a/dt; 0 without the effect (and
     x + 0 folds away: jit.FASTMATH has nsz). `inv_r2eta` is 1 / (|r_ab|^2 + eta^2)."""
     if diff is None:
-        return 0.0
+        return typed(rho_a, 0.0)
     # r_ab . grad_a W < 0, so (rho_a - rho_b) * it pulls rho_a towards rho_b; dz = z_a - z_b,
     # and a hydrostatic rho_a - rho_b = -drho_dz dz gives no diffusion.
     dyn = rho_a - rho_b
     if hydro is not None:
-        mean = 0.5 * (rho_a + rho_b) / hydro.rho0
-        dyn += hydro.drho_dz * mean ** (2.0 - hydro.gamma) * dz
-    return diff.delta * diff.h * diff.c0 * 2.0 * dyn * r_dot_gradw * inv_r2eta * vol_b
+        mean = typed(rho_a, 0.5) * (rho_a + rho_b) / hydro.rho0
+        dyn += hydro.drho_dz * mean ** (typed(rho_a, 2.0) - hydro.gamma) * dz
+    return diff.delta * diff.h * diff.c0 * typed(rho_a, 2.0) * dyn * r_dot_gradw * inv_r2eta * vol_b

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from sphwave.jit import pair_term
+from sphwave.jit import pair_term, typed
 
 
 class LennardJonesRepulsion(NamedTuple):
@@ -39,8 +39,8 @@ def repulsion_term(rep: LennardJonesRepulsion | None, ax: float, az: float, repe
     if rep is None:
         return ax, az
     r0sq = rep.r0 * rep.r0
-    q2 = r0sq / max(r2, 1e-12 * r0sq)  # (the max: no 1/0 for b = a, which never repels)
+    q2 = r0sq / max(r2, typed(r2, 1e-12) * r0sq)  # (the max: no 1/0 for b = a, which never repels)
     q4 = q2 * q2
     rf = rep.d * (q4 * q4 * q4 - q4) / r2
-    rf = rf if r2 < r0sq and repels_b == 1.0 else 0.0
+    rf = rf if r2 < r0sq and repels_b == typed(r2, 1.0) else typed(r2, 0.0)
     return ax + rf * dx, az + rf * dz

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from sphwave.jit import pair_term
+from sphwave.jit import pair_term, typed
 
 
 class LaminarViscosity(NamedTuple):
@@ -34,7 +34,7 @@ def laminar_term(visc: LaminarViscosity | None, ax: float, az: float, mb: float,
     and `inv_r2eta` 1 / (|r_ab|^2 + eta^2) (the loop shares one division among the terms)."""
     if visc is None:
         return ax, az
-    lf = mb * 4.0 * visc.nu * r_dot_gradw * inv_rho_sum * inv_r2eta
+    lf = mb * typed(mb, 4.0) * visc.nu * r_dot_gradw * inv_rho_sum * inv_r2eta
     return ax + lf * du, az + lf * dw
 
 
@@ -44,7 +44,8 @@ def artificial_term(visc: MonaghanArtificialViscosity | None, mb: float, inv_rho
     """Monaghan's -m_b Pi_ab, to be added to the factor of grad_a W_ab in dv_a/dt; 0 for
     receding pairs and without the effect (x + 0 folds away: jit.FASTMATH has nsz).
     1 / rho_bar_ab = 2 inv_rho_sum."""
+    zero = typed(mb, 0.0)
     if visc is None:
-        return 0.0
+        return zero
     mu = visc.h * v_dot_r * inv_r2eta
-    return mb * visc.alpha * visc.c0 * mu * 2.0 * inv_rho_sum if v_dot_r < 0.0 else 0.0
+    return mb * visc.alpha * visc.c0 * mu * typed(mb, 2.0) * inv_rho_sum if v_dot_r < zero else zero

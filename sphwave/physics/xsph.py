@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from sphwave.jit import pair_term
+from sphwave.jit import pair_term, typed
 
 
 class XSPH(NamedTuple):
@@ -21,5 +21,5 @@ def xsph_term(xsph: XSPH | None, xu: float, xw: float, mb: float, inv_rho_sum: f
     w = W_ab and 1 / rho_bar_ab = 2 inv_rho_sum."""
     if xsph is None:
         return xu, xw
-    xf = xsph.eps * mb * w * 2.0 * inv_rho_sum
+    xf = xsph.eps * mb * w * typed(mb, 2.0) * inv_rho_sum
     return xu - xf * du, xw - xf * dw
