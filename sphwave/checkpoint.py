@@ -27,7 +27,7 @@ from sphwave.scene import SceneError
 from sphwave.schedules import TimeInterval
 
 NAME = "checkpoint.h5"
-FORMAT = 2  # 2: the solver's walls near the surface (_near_surface)
+FORMAT = 3  # 2: the solver's walls near the surface (_near_surface); 3: the pair list's split
 SOLVER_ARRAYS = ("press", "cell", "cell_start", "_pos_sorted", "_pos_n", "_vel_n", "_rho_n",
                  "_near_surface")
 RATES = ("acc", "drho", "xsph", "visc_rate")
@@ -61,7 +61,8 @@ def save(sim, path: Path, scene_text: str) -> None:
             f[f"solver/{name}"] = getattr(s, name)
         for name in RATES:
             f[f"rates/{name}"] = getattr(s.out, name)
-        f["pairs/start"], f["pairs/nbr"] = s.pairs.start, s.pairs.nbr
+        for name, value in s.pairs._asdict().items():
+            f[f"pairs/{name}"] = value
         for name, value in _series_of(sim).rows().items():
             f[f"series/{name}"] = value
         for name, event in _events(sim).items():
@@ -83,7 +84,7 @@ def restore(sim, path: Path) -> None:
         for name in SOLVER_ARRAYS:
             setattr(s, name, f[f"solver/{name}"][()])
         s.out = type(s.out)(*(f[f"rates/{name}"][()] for name in RATES))
-        s.pairs = PairList(f["pairs/start"][()], f["pairs/nbr"][()])
+        s.pairs = PairList(*(f[f"pairs/{name}"][()] for name in PairList._fields))
         s.t, s.steps, s.dt = float(f.attrs["t"]), int(f.attrs["steps"]), float(f.attrs["dt"])
         s.sorts = int(f.attrs["sorts"])
         s.host_changed()

@@ -130,31 +130,38 @@ def pack_one(i, pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rho
 
 
 @parallel_loop(fastmath=FASTMATH, error_model="numpy")
-def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
+def _pair_loop(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, split,
                kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
                repulsion, plate, acc, drho, xsph_vel, visc_rate):
     for a in prange(x.shape[0]):
-        rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, kern,
-                 gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
+        rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, split,
+                 kern, gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
                  acc, drho, xsph_vel, visc_rate)
 
 
 @njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
-def rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr,
+def rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, split,
              kern: Kernel, gravity, laminar, artificial, diffusion, hydrostatic, xsph,
              repulsion, plate, acc, drho, xsph_vel, visc_rate):
     """Particle a's rates (acc, drho, xsph_vel, visc_rate) from its partners in the pair
     list; it writes only particle a's entries, so the CPU loop and the GPU kernel
     (cuda/rates.py) both run it for every particle in parallel."""
     lo = start[a]
+    mid = split[a]
     hi = start[a + 1]
-    if fluid[a] == 1.0:
-        ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:hi], x, z, u, w, rho, p_rho2, m,
-                                               vol, fluid, rep, zone_, seen, kern, laminar,
+    if fluid[a] == 1.0:  # its fluid partners, then its boundary ones (neighbors.PairList)
+        ax, az, dr, xu, xw, vmax = _fluid_sums(a, nbr[lo:mid], x, z, u, w, rho, p_rho2, m,
+                                               vol, rep, zone_, seen, kern, laminar,
                                                artificial, diffusion, hydrostatic, xsph,
-                                               repulsion, plate, visc_rate)
-        acc[a, 0] = ax
-        acc[a, 1] = az - gravity
+                                               repulsion, plate, visc_rate, True)
+        bx, bz, bdr, _, _, bmax = _fluid_sums(a, nbr[mid:hi], x, z, u, w, rho, p_rho2, m, vol,
+                                              rep, zone_, seen, kern, laminar, artificial,
+                                              diffusion, hydrostatic, xsph, repulsion, plate,
+                                              visc_rate, False)
+        acc[a, 0] = ax + bx
+        acc[a, 1] = az + bz - gravity
+        dr += bdr
+        vmax = max(vmax, bmax)
         xsph_vel[a, 0] = xu
         xsph_vel[a, 1] = xw
     else:
@@ -196,11 +203,17 @@ def _xsph(xsph, xu, xw, mb, inv_rho_sum, kern, r, du, dw):
 
 
 @njit(cache=True, inline="always", fastmath=FASTMATH, error_model="numpy")
-def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, kern, laminar,
-                artificial, diffusion, hydrostatic, xsph, repulsion, plate, track):
+def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, rep, zone_, seen, kern, laminar,
+                artificial, diffusion, hydrostatic, xsph, repulsion, plate, track,
+                fluid_partners):
     """Momentum, continuity and XSPH sums of fluid particle a over its partners `near` that it
     sees (all, without a thin plate), and the largest viscous rate (the time-step rule's s_a)
-    over those within the support. Beyond it (the list's skin) every term is exactly 0."""
+    over those within the support. Beyond it (the list's skin) every term is exactly 0.
+    `near` are all fluid (`fluid_partners` True: no Lennard-Jones force, which only boundary
+    kinds exert) or all boundary particles (False: no XSPH and no density diffusion, which
+    only fluid partners take part in). The flag is a constant where the loop calls this, so
+    each case compiles to its own loop and reads only the arrays its terms need: the loop is
+    bound by its reads (gathers), docs/notebook.md 2026-12-20."""
     h = kern.h
     supp2 = typed(h, 4.0) * h * h
     eta2 = typed(h, 0.01) * h * h
@@ -245,14 +258,16 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, see
         pf += artificial_term(artificial, mb, inv_rho_sum, v_dot_r, inv_r2eta)
         # each term from 0, then one add per accumulator (measured: no faster than adding
         # each term in turn; kept because it reads as the sum it is)
-        rx, rz = repulsion_term(repulsion, zero, zero, rep[b] * see, r2, dx, dz)
+        rb = zero if fluid_partners else rep[b] * see
+        rx, rz = repulsion_term(repulsion, zero, zero, rb, r2, dx, dz)
         lx, lz = laminar_term(laminar, zero, zero, mb, inv_rho_sum, r_dot_gw, inv_r2eta, du, dw)
         ax += pf * gx + rx + lx
         az += pf * gz + rz + lz
-        fb = fluid[b]
-        dr += mb * (du * gx + dw * gz) + molteni_colagrossi_term(
-            diffusion, hydrostatic, rho_a, rho_b, dz, vol[b] * fb, r_dot_gw, inv_r2eta)
-        xu, xw = _xsph(xsph, xu, xw, mb * fb * see, inv_rho_sum, kern, r, du, dw)
+        dr += mb * (du * gx + dw * gz)
+        if fluid_partners:
+            dr += molteni_colagrossi_term(diffusion, hydrostatic, rho_a, rho_b, dz, vol[b],
+                                          r_dot_gw, inv_r2eta)
+            xu, xw = _xsph(xsph, xu, xw, mb * see, inv_rho_sum, kern, r, du, dw)
     return ax, az, dr, xu, xw, vmax * RATE_UNIT
 
 

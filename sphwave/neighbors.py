@@ -98,11 +98,14 @@ def column_range(cell_start: np.ndarray, cell: int, dcol: int, nx: int,
 
 class PairList(NamedTuple):
     """Every particle's interaction partners (a Verlet list, Verlet 1967): those of particle a
-    are nbr[start[a]:start[a + 1]]. Built with a reach of 2h + skin, it stays complete for
-    the 2h support while no particle has moved more than skin / 2 since (Solver.rates)."""
+    are nbr[start[a]:start[a + 1]], its fluid partners first, up to split[a], then its
+    boundary ones (the pair loop sums the two kinds in loops of their own, forces.py).
+    Built with a reach of 2h + skin, it stays complete for the 2h support while no particle
+    has moved more than skin / 2 since (Solver.rates)."""
 
     start: np.ndarray  # (n + 1) int64
     nbr: np.ndarray  # int32
+    split: np.ndarray  # (n) int64
 
 
 @parallel_loop()
@@ -115,19 +118,24 @@ def build_pairs(pos: np.ndarray, fluid: np.ndarray, nbrs: Neighbours, reach: flo
     count = np.zeros(n + 1, dtype=np.int64)
     nothing = np.empty(0, dtype=np.int32)
     for a in prange(n):
-        count[a + 1] = _partners(a, pos, fluid, nbrs, reach2, nothing, 0)
+        count[a + 1] = _partners(a, pos, fluid, nbrs, reach2, nothing, 0, 0)
     start = np.cumsum(count)
     nbr = np.empty(start[n], dtype=np.int32)
+    split = np.empty(n, dtype=np.int64)
     for a in prange(n):
-        _partners(a, pos, fluid, nbrs, reach2, nbr, start[a])
-    return PairList(start, nbr)
+        split[a] = start[a] + _partners(a, pos, fluid, nbrs, reach2, nbr, start[a],
+                                        start[a + 1])
+    return PairList(start, nbr, split)
 
 
 @njit(cache=True, inline="always")
-def _partners(a, pos, fluid, nbrs, reach2, out, at):
-    """Count a's partners, writing them from out[at] when out is not empty."""
+def _partners(a, pos, fluid, nbrs, reach2, out, at, end):
+    """With out empty, the number of a's partners. Otherwise write them into out[at:end],
+    the fluid ones from the front and the boundary ones from the back, and return the number
+    of fluid ones."""
     write = out.shape[0] > 0
     k = 0
+    kf = 0
     xa = pos[a, 0]
     za = pos[a, 1]
     for dcol in range(-1, 2):
@@ -136,10 +144,13 @@ def _partners(a, pos, fluid, nbrs, reach2, out, at):
             dx = xa - pos[b, 0]
             dz = za - pos[b, 1]
             if dx * dx + dz * dz < reach2 and b != a and (fluid[a] or fluid[b]):
-                if write:
-                    out[at + k] = b
+                if write and fluid[b]:
+                    out[at + kf] = b
+                elif write:
+                    out[end - 1 - (k - kf)] = b
+                kf += 1 if fluid[b] else 0
                 k += 1
-    return k
+    return kf if write else k
 
 
 @parallel_loop()

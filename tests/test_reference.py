@@ -190,6 +190,9 @@ def test_pair_list_is_brute_force(outside):
     for a in range(600):
         got = np.sort(pairs.nbr[pairs.start[a]:pairs.start[a + 1]])
         assert np.array_equal(got, np.flatnonzero(want[a])), a
+        # the fluid partners first, then the boundary ones (the pair loop's two loops)
+        assert (skind[pairs.nbr[pairs.start[a]:pairs.split[a]]] == FLUID).all(), a
+        assert (skind[pairs.nbr[pairs.split[a]:pairs.start[a + 1]]] != FLUID).all(), a
 
 
 def test_pair_list_with_skin_stays_complete_while_particles_move_half_of_it():

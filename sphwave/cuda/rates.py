@@ -62,13 +62,13 @@ def _pack_kernel(pos, vel, rho, press, mass, kind, plate, repels, x, z, u, w, rh
 
 
 @cuda.jit
-def _rates_kernel(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, kern,
+def _rates_kernel(x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, split, kern,
                   gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
                   acc, drho, xsph_vel, visc_rate):
     a = cuda.grid(1)
     if a < x.shape[0]:
-        rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, kern,
-                 gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
+        rates_of(a, x, z, u, w, rho, p_rho2, m, vol, fluid, rep, zone_, seen, start, nbr, split,
+                 kern, gravity, laminar, artificial, diffusion, hydrostatic, xsph, repulsion, plate,
                  acc, drho, xsph_vel, visc_rate)
 
 

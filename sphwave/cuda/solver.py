@@ -124,7 +124,7 @@ class CudaSolver(Solver):
         for name in SOLVER_ARRAYS:
             setattr(d, name, cuda.to_device(np.ascontiguousarray(getattr(self, name))))
         d.out = Rates(*(cuda.to_device(a) for a in self.out))
-        d.pairs = PairList(cuda.to_device(self.pairs.start), cuda.to_device(self.pairs.nbr))
+        d.pairs = PairList(*(cuda.to_device(a) for a in self.pairs))
         d.work = PairData(*(cuda.device_array_like(a) for a in self._work))
         d.scratch = cuda.device_array(n)
         d.flags = cuda.device_array(n, dtype=np.int64)
