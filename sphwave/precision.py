@@ -28,3 +28,10 @@ def in_precision(value: Any, dtype: type) -> Any:
     if isinstance(value, tuple) and hasattr(value, "_fields"):
         return type(value)(*(in_precision(v, dtype) for v in value))
     return value
+
+
+def pair_inputs(kernel: Any, scheme: Any, dtype: type) -> tuple[Any, Any]:
+    """The kernel and the scheme as the pair loop takes them in `dtype`. Gravity stays as it
+    is: it is added to the float64 rates after the loop."""
+    return in_precision(kernel, dtype), in_precision(scheme, dtype)._replace(
+        gravity=scheme.gravity)

@@ -32,7 +32,7 @@ from sphwave.physics.boundary import (
 from sphwave.physics.damping import DampingZone, damp_velocities
 from sphwave.physics.eos import TaitEOS, tait_pressure
 from sphwave.physics.filters import MLSFilter, ShepardFilter, filter_density
-from sphwave.precision import PRECISIONS, in_precision
+from sphwave.precision import PRECISIONS, pair_inputs
 from sphwave.scheme import Scheme, Solids
 
 
@@ -75,10 +75,7 @@ class Solver:
         self.out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
         dtype = PRECISIONS[self.precision]
         self._work = PairData.empty(n, dtype)
-        # what the pair loop takes, in its precision (gravity stays float64: it is added to
-        # the float64 rates after the loop)
-        self.pair_kernel = in_precision(self.kernel, dtype)
-        self.pair_scheme = in_precision(self.scheme, dtype)._replace(gravity=self.scheme.gravity)
+        self.pair_kernel, self.pair_scheme = pair_inputs(self.kernel, self.scheme, dtype)
         self._pos_n = np.empty((n, 2))
         self._vel_n = np.empty((n, 2))
         self._rho_n = np.empty(n)

@@ -57,7 +57,7 @@ def test_the_gpu_rates_in_float32_are_the_cpu_loops():
     two are within twice that of each other."""
     from test_precision import BOUND, _in_float32, _rates
 
-    from sphwave.precision import in_precision
+    from sphwave.precision import pair_inputs
 
     args, pairs, kern, scheme, solids, ref = every_effect_patch()
     args, kern, scheme = _in_float32(args, kern, scheme)
@@ -66,9 +66,8 @@ def test_the_gpu_rates_in_float32_are_the_cpu_loops():
     on = cuda.to_device
     dev = Rates(*(on(np.zeros_like(a)) for a in cpu))
     work = PairData(*(on(a) for a in PairData.empty(n, np.float32)))
-    scheme32 = in_precision(scheme, np.float32)._replace(gravity=scheme.gravity)
     compute_rates_cuda(*(on(a) for a in args), PairList(*(on(a) for a in pairs)),
-                       in_precision(kern, np.float32), scheme32, solids, dev, work)
+                       *pair_inputs(kern, scheme, np.float32), solids, dev, work)
     gpu = Rates(*(a.copy_to_host() for a in dev))
     scales = {"acc": np.stack([ref["ax"][1], ref["az"][1]], axis=1),
               "drho": ref["drho"][1], "xsph": np.stack([ref["xu"][1], ref["xw"][1]], axis=1)}

@@ -19,7 +19,7 @@ from test_reference import G, every_effect_patch
 
 from sphwave.forces import PairData, Rates, compute_rates
 from sphwave.particles import FLUID
-from sphwave.precision import in_precision
+from sphwave.precision import in_precision, pair_inputs
 from sphwave.scene import SceneError, load_scene
 
 EPS32 = 2.0**-24
@@ -29,8 +29,7 @@ BOUND = 100 * EPS32  # of the sum of a rate's terms' magnitudes (module docstrin
 def _rates(args, pairs, kern, scheme, solids, dtype):
     n = len(args[2])
     out = Rates(np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2)), np.zeros(n))
-    pair_scheme = in_precision(scheme, dtype)._replace(gravity=scheme.gravity)
-    compute_rates(*args, pairs, in_precision(kern, dtype), pair_scheme, solids, out,
+    compute_rates(*args, pairs, *pair_inputs(kern, scheme, dtype), solids, out,
                   PairData.empty(n, dtype))
     return out
 
