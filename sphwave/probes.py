@@ -309,8 +309,20 @@ def piston_force(cloud: Cloud, kern: Kernel, press: np.ndarray, piston_x: float,
 
 def energies(pos: np.ndarray, vel: np.ndarray, mass: np.ndarray, kind: np.ndarray,
              gravity: float) -> tuple[float, float]:
-    """(kinetic, potential) energy of the fluid per unit width (J/m), potential from z = 0."""
-    f = kind == FLUID
-    m = mass[f]
-    return (0.5 * float((m * (vel[f] ** 2).sum(axis=1)).sum()),
-            float((m * gravity * pos[f, 1]).sum()))
+    """(kinetic, potential) energy of the fluid per unit width (J/m), potential from z = 0:
+    sum m |v|^2 / 2 and sum m g z over the fluid."""
+    kinetic, potential = _fluid_energies(pos, vel, mass, kind, gravity)
+    return float(kinetic), float(potential)
+
+
+@njit(cache=True)
+def _fluid_energies(pos, vel, mass, kind, gravity):
+    """One pass over the particles: the energy budget samples it every few steps, and the
+    NumPy form (masks, temporaries) cost 3 % of the main job's step (2026-12-20)."""
+    kinetic = 0.0
+    potential = 0.0
+    for i in range(kind.shape[0]):
+        if kind[i] == FLUID:
+            kinetic += mass[i] * (vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1])
+            potential += mass[i] * pos[i, 1]
+    return 0.5 * kinetic, gravity * potential

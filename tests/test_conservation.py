@@ -137,3 +137,22 @@ def test_elastic_energy_is_the_work_of_compression():
     tait_pressure(EOS, rho, p)
     np.testing.assert_allclose(de, p / rho**2, rtol=1e-6, atol=1e-9 * EOS.b / RHO0**2)
     assert EOS.elastic_energy(np.array([RHO0]))[0] == 0.0
+
+
+def test_the_fluids_energies_are_the_sums_written_out():
+    """probes.energies against the sums written out term by term in plain Python, on random
+    particles of every kind (only the fluid counts)."""
+    from sphwave.probes import energies
+
+    rng = np.random.default_rng(7)
+    n = 501
+    pos, vel = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
+    mass, kind = rng.uniform(0.1, 2.0, n), rng.integers(0, 5, n).astype(np.int8)
+    kinetic = potential = 0.0
+    for i in range(n):
+        if kind[i] == FLUID:
+            kinetic += 0.5 * mass[i] * (vel[i, 0] ** 2 + vel[i, 1] ** 2)
+            potential += mass[i] * 9.81 * pos[i, 1]
+    # summed in another order: round-off of a few ulps of the sums of |terms| (about 1e3)
+    assert energies(pos, vel, mass, kind, 9.81) == pytest.approx((kinetic, potential),
+                                                                 rel=0, abs=1e-11)

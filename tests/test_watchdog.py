@@ -116,3 +116,38 @@ def test_watchdog_names_the_solid_a_particle_is_in(tmp_path):
         p.pos[i] = x, z
         with pytest.raises(InstabilityError, match=f"behind the {name}'s surface"):
             sim.run()
+
+
+@pytest.mark.parametrize("array, row, value", [("vel", 1, np.nan), ("pos", 0, np.inf),
+                                               ("rho", None, -np.inf)])
+def test_one_non_finite_value_anywhere_trips_the_check_and_names_its_particle(
+        tmp_path, array, row, value):
+    """The check's one pass (watchdog._all_finite) against a single bad entry in the arrays'
+    last row, the last one the pass reaches (any kind: a wall at NaN is as bad)."""
+    sim = _tiny_run(tmp_path)
+    s = sim.solver
+    assert sim.callbacks["watchdog"].problems(s)[0] == ""
+    p = s.particles
+    i = p.n - 1
+    getattr(p, array)[(i, row) if row is not None else i] = value
+    what, bad = sim.callbacks["watchdog"].problems(s)
+    assert what == "non-finite position, velocity or density"
+    assert np.flatnonzero(bad).tolist() == [i]
+
+
+@pytest.mark.parametrize("factor, trips", [(1.301, True), (0.699, True), (1.299, False),
+                                           (0.701, False)])
+def test_the_density_band_is_rho0_1_plus_minus_0_3_for_the_fluid_only(tmp_path, factor, trips):
+    """A fluid particle just outside the band trips it, just inside does not; a wall particle
+    far outside it (walls are not checked) never does."""
+    sim = _tiny_run(tmp_path)
+    s = sim.solver
+    p = s.particles
+    wall = np.flatnonzero(p.kind != 0)[0]
+    p.rho[wall] = 2.0 * s.eos.rho0
+    assert sim.callbacks["watchdog"].problems(s)[0] == ""
+    i = np.flatnonzero(p.kind == 0)[-1]
+    p.rho[i] = factor * s.eos.rho0
+    what, bad = sim.callbacks["watchdog"].problems(s)
+    assert what.startswith("density outside rho0 (1 +- 0.3)") == trips
+    assert np.flatnonzero(bad).tolist() == ([i] if trips else [])

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from sphwave.io.vtu import write_vtu
 from sphwave.particles import FLUID, Particles
@@ -33,17 +34,17 @@ class Watchdog:
     def problems(self, solver) -> tuple[str, np.ndarray]:
         """What is wrong (empty if nothing) and a per-particle badness mask."""
         p = solver.particles
-        finite = np.isfinite(p.pos).all(axis=1) & np.isfinite(p.vel).all(axis=1) \
-            & np.isfinite(p.rho)
-        if not finite.all():
+        if not _all_finite(p.pos, p.vel, p.rho):
+            finite = np.isfinite(p.pos).all(axis=1) & np.isfinite(p.vel).all(axis=1) \
+                & np.isfinite(p.rho)
             return "non-finite position, velocity or density", ~finite
         fluid = p.kind == FLUID
         inside = fluid & solver.flume.escaped(p.pos, solver.piston_x())
         if inside.any():
             return self._deepest(solver, inside), inside
         rho0 = solver.eos.rho0
-        off = fluid & (np.abs(p.rho / rho0 - 1.0) > self.band)
-        if off.any():
+        if _any_fluid_outside(p.rho, p.kind, rho0, self.band):
+            off = fluid & (np.abs(p.rho / rho0 - 1.0) > self.band)
             return (f"density outside rho0 (1 +- {self.band:g}) = [{rho0 * (1 - self.band):g}, "
                     f"{rho0 * (1 + self.band):g}] kg/m^3"), off
         if solver.steps > 0 and solver.dt < self.dt_min:
@@ -118,3 +119,25 @@ class Watchdog:
                   {"time": t, "step": float(step), "smoothing_length": s.kernel.h,
                    "kernel": float(s.kernel.kind), "dp": s.flume.dp, "depth": s.flume.depth})
         return str(path)
+
+
+# The per-check fast paths (every 10 steps): one pass, no temporaries; the masks that name
+# the bad particles are built only when a check fails. In NumPy the checks cost 5 % of the
+# main job's step (2026-12-20).
+@njit(cache=True)
+def _all_finite(pos, vel, rho) -> bool:
+    """Whether every position, velocity and density is finite."""
+    for i in range(rho.shape[0]):
+        if not (np.isfinite(pos[i, 0]) and np.isfinite(pos[i, 1]) and np.isfinite(vel[i, 0])
+                and np.isfinite(vel[i, 1]) and np.isfinite(rho[i])):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _any_fluid_outside(rho, kind, rho0: float, band: float) -> bool:
+    """Whether some fluid density is outside rho0 (1 +- band), by the mask's own test."""
+    for i in range(rho.shape[0]):
+        if kind[i] == FLUID and abs(rho[i] / rho0 - 1.0) > band:
+            return True
+    return False
