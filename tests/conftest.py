@@ -12,6 +12,21 @@ from sphwave.particles import FLUID
 os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
 
 
+def pytest_addoption(parser):
+    parser.addoption("--pair-precision", choices=("float64", "float32"), default=None,
+                     help="run every solver's pair loop in this precision, whatever its scene "
+                     "names (issue 36: the still-water, plate and hard-case tests, unchanged, "
+                     "in float32; docs/developing.md)")
+
+
+def pytest_configure(config):
+    if config.getoption("--pair-precision") == "float32":
+        from sphwave import precision
+
+        # every solver looks its scene's precision up here (Solver.__post_init__)
+        precision.PRECISIONS["float64"] = np.float32
+
+
 class SpeedLog:
     """A callback: appends (t, largest fluid speed) to `out` on `schedule`."""
 
