@@ -3,6 +3,11 @@ import os
 # the GPU kernels run under numba-cuda's simulator unless told otherwise; read when Numba is
 # first imported, so before anything below imports it
 os.environ.setdefault("NUMBA_ENABLE_CUDASIM", "1")
+# each of pytest-xdist's workers (pyproject.toml) gets its share of the cores, and so do the
+# sphwave processes its tests start: Numba's parallel loops run about ten times slower
+# oversubscribed. Numba reads this when first imported.
+if (_workers := int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))) > 1:
+    os.environ["NUMBA_NUM_THREADS"] = str(max(1, (os.cpu_count() or 1) // _workers))
 
 import h5py
 import numpy as np
@@ -25,6 +30,17 @@ def pytest_configure(config):
 
         # every solver looks its scene's precision up here (Solver.__post_init__)
         precision.PRECISIONS["float64"] = np.float32
+
+
+# the test files that take longest (a minute or more on 2 cores), handed to pytest-xdist's
+# workers first so that neither is left running one of them alone at the end
+LONGEST_FIRST = ("test_readme.py", "test_hard_cases.py", "test_compiled_once.py",
+                 "test_sweeps.py", "test_checkpoint.py", "test_plate.py", "test_cuda.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: file order kept
 
 
 class SpeedLog:

@@ -96,12 +96,16 @@ def test_wall_repulsion_is_named_by_the_scene():
 
 def test_wall_repulsion_acts_only_closer_than_dp():
     """On the starting lattice every fluid particle is at least dp from a wall particle, so
-    the rates are bit for bit those without it; a particle moved to half a spacing above the
-    bed's first row is pushed up by Monaghan's force, D [(r0/r)^12 - (r0/r)^4] / r =
+    the rates are those without it up to round-off; a particle moved to half a spacing above
+    the bed's first row is pushed up by Monaghan's force, D [(r0/r)^12 - (r0/r)^4] / r =
     9.81 (4096 - 16) / 0.01 = 4.0e6 m/s^2 from the particle under it alone."""
     off, _ = _lj_solver("none")
     on, _ = _lj_solver("lennard_jones")
-    np.testing.assert_array_equal(off.acc, on.acc)
+    # Not bit for bit: with the force compiled in, LLVM may vectorise the loop's sums in
+    # another order (measured: up to 2.8e-14 m/s^2 apart, sums of ~50 terms of up to ~10
+    # m/s^2). The force, were it to act beyond dp, would give tens of m/s^2 (D [2^-6 - 2^-2]
+    # / (sqrt 2 dp) = -32 m/s^2 from a diagonal neighbour), eleven orders above this bound.
+    np.testing.assert_allclose(off.acc, on.acc, rtol=0.0, atol=1e-12)
     off, a = _lj_solver("none", drop=0.01)
     on, b = _lj_solver("lennard_jones", drop=0.01)
     push = on.acc[b, 1] - off.acc[a, 1]
