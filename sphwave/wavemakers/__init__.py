@@ -52,7 +52,8 @@ def paddle(w: Any, depth: float, gravity: float) -> Motion | None:
     if w.kind == "impulsive":
         return ImpulsivePiston(w.speed, w.duration)
     if w.kind == "regular":
-        train = regular_piston(w.height, w.period, depth, gravity, w.order, w.ramp)
+        train = regular_piston(w.height, w.period, depth, gravity, w.order, w.ramp,
+                               w.second_order)
     elif w.kind == "irregular":
         train = irregular_piston(w.height, w.period, depth, gravity, w.gamma, w.components,
                                  w.seed, w.duration, w.ramp)

@@ -29,6 +29,7 @@ from sphwave.theory.linear import (
     ursell,
     wavenumber,
 )
+from sphwave.theory.piston_second_order import second_order_stroke
 from sphwave.theory.spectra import newwave, random_sea
 
 
@@ -135,11 +136,13 @@ def _omega_k(period: float, depth: float, gravity: float) -> tuple[float, float]
 
 
 def regular_piston(height: float, period: float, depth: float, gravity: float = 9.81,
-                   order: int = 2, ramp: float = 2.0) -> HarmonicPiston:
+                   order: int = 2, ramp: float = 2.0, second_order: str = "madsen"
+                   ) -> HarmonicPiston:
     """A regular wave of height H and period T: X = S0/2 sin(omega t) with S0 = H / m1, and
-    for `order = 2` Madsen's (1971) second harmonic (theory/linear.py); the ramp lasts
-    `ramp` periods. Refused: a wave steeper than Miche's limit, and for order 2 an Ursell
-    number above Madsen's bound."""
+    for `order = 2` the second harmonic that cancels the free one, Madsen's (1971,
+    theory/linear.py) or the full theory's (`second_order = "schaffer"`,
+    theory/piston_second_order.py); the ramp lasts `ramp` periods. Refused: a wave steeper
+    than Miche's limit, and for order 2 an Ursell number above Madsen's bound."""
     omega, k = _omega_k(period, depth, gravity)
     if height >= (top := breaking_height(depth, k)):
         raise WavemakerError(
@@ -156,8 +159,15 @@ def regular_piston(height: float, period: float, depth: float, gravity: float = 
     first = 0.5 * height / piston_transfer(k * depth)
     if order == 1:
         return HarmonicPiston((omega,), (first,), (0.0,), ramp * period)
-    return HarmonicPiston((omega, 2.0 * omega), (first, madsen_amplitude(height, depth, k)),
-                          (0.0, 0.0), ramp * period, free=1,
+    if second_order == "schaffer":
+        second, phase = second_order_stroke(height, period, depth, gravity)
+    elif second_order == "madsen":
+        second, phase = madsen_amplitude(height, depth, k), 0.0
+    else:
+        raise WavemakerError(f"wavemaker.second_order = {second_order!r}: must be \"madsen\" "
+                             "or \"schaffer\"")
+    return HarmonicPiston((omega, 2.0 * omega), (first, second),
+                          (0.0, phase), ramp * period, free=1,
                           bound=stokes_second_harmonic(height, depth, k))
 
 
