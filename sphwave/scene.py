@@ -296,8 +296,9 @@ class Wavemaker:
                              "irregular: how long it makes the sea (then it ramps to rest)")
     period: float = _float(1.2, "> 0", unit="s", doc="regular: the period T; irregular, "
                            "focused: the peak period Tp")
-    order: int = _int(2, ">= 1", doc="regular: 1 (Biesel) or 2 (with Madsen's 1971 "
-                      "correction, which cancels the free second harmonic)")
+    order: int = _int(2, ">= 1", doc="regular: 1 (Biesel) or 2 (with the second-order "
+                      "stroke `second_order` names, which cancels the free second "
+                      "harmonic)")
     second_order: str = _choice("madsen", "madsen", "schaffer", doc="regular, order 2: the "
                                 "paddle's second-order stroke, Madsen's (1971) long-wave "
                                 "one or the full theory with the evanescent modes (Schaffer "
