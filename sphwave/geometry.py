@@ -164,7 +164,10 @@ class Flume:
                                 ) -> tuple[np.ndarray, np.ndarray]:
         """`penetration` (nan for a point that is not finite) and the `escaped` mask, from
         one pass over the solids."""
-        finite = np.isfinite(pos).all(axis=1)
+        finite = np.isfinite(pos[:, 0]) & np.isfinite(pos[:, 1])
+        if finite.all():  # the usual case, without the copies (the watchdog's every 10 steps)
+            depth = self.penetration(pos, piston_x)
+            return depth, depth > self.ESCAPE_DEPTH * self.dp
         depth = np.full(len(pos), np.nan)
         depth[finite] = self.penetration(pos[finite], piston_x)
         deep = np.zeros(len(pos), dtype=bool)

@@ -79,12 +79,11 @@ def close_density(rho, kind, drho, dt, floor: DensityFloor):
 @parallel_loop()
 def stable_dt(acc, visc_rate, kind, h, c0, cfl):
     """Monaghan & Kos (1999) time step over all particles (force term over fluid only)."""
-    n = acc.shape[0]
-    dt_f = np.full(n, np.inf)
-    dt_c = np.empty(n)
-    for i in prange(n):
-        dt_f[i], dt_c[i] = dt_limits(i, acc, visc_rate, kind, h, c0)
-    return cfl * min(dt_f.min(), dt_c.min())
+    limit = np.inf
+    for i in prange(acc.shape[0]):  # a min-reduction: no per-particle arrays to allocate
+        dt_f, dt_c = dt_limits(i, acc, visc_rate, kind, h, c0)
+        limit = min(limit, min(dt_f, dt_c))
+    return cfl * limit
 
 
 # The per-particle bodies: the CPU loops above and the GPU kernels (cuda/integrate.py) run them.

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sphwave.build import build_solver
-from sphwave.integrate import predictor
+from sphwave.integrate import predictor, stable_dt
 from sphwave.kernels import make_kernel
 from sphwave.neighbors import Neighbours, cell_of_particles, counting_sort, make_grid
 from sphwave.particles import FIXED, FLUID, kind_mask
@@ -181,6 +181,30 @@ def test_boundary_density_is_clamped_at_rho0():
     predictor(pos, vel, rho, kind, np.zeros((1, 2)), np.array([-50.0]), xsph, 0.1, walls,
               pos_n, vel_n, rho_n)
     assert rho[0] == 1000.0 and np.all(pos == 0.0)
+
+
+@pytest.mark.parametrize("slowest", [0, 137, 1999])
+def test_the_time_step_is_monaghan_and_kos_over_every_particle(slowest):
+    """stable_dt against the rule written out in NumPy, cfl min(min_fluid sqrt(h / |a|),
+    min_all h / (c0 + s)), on random states whose smallest limit sits at the first, a middle
+    and the last particle (a reduction that skips a thread's share misses one of them).
+    Walls' accelerations and fluid at rest set no force limit. A minimum is exact, so the
+    two must agree to the bit."""
+    rng = np.random.default_rng(slowest)
+    n, h, c0, cfl = 2000, 0.013, 14.0, 0.2
+    kind = np.where(rng.random(n) < 0.3, FIXED, FLUID).astype(np.int32)
+    acc = rng.normal(0.0, 5.0, (n, 2))
+    visc = rng.random(n) * 2.0
+    acc[3] = 0.0  # at rest: no force limit
+    kind[slowest] = FLUID
+    acc[slowest] = (900.0, -400.0)  # the largest force: the smallest limit
+    acc[np.flatnonzero(kind == FIXED)[:5]] = 1e9  # a wall's "force" is not a limit
+    fluid = (kind == FLUID) & (np.hypot(*acc.T) > 0.0)
+    force = np.sqrt(h / np.hypot(*acc[fluid].T)).min()
+    sound = (h / (c0 + visc)).min()
+    assert stable_dt(acc, visc, kind, h, c0, cfl) == cfl * min(force, sound)
+    visc[n - 1 - slowest] = 1e6  # now the viscous rate of another particle decides
+    assert stable_dt(acc, visc, kind, h, c0, cfl) == cfl * (h / (c0 + 1e6))
 
 
 def test_time_step_rule_is_honoured(tmp_path):

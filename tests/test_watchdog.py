@@ -66,6 +66,26 @@ def test_penetration_is_the_depth_behind_the_nearest_solid_surface():
     np.testing.assert_allclose(depth, list(points.values()), rtol=0, atol=1e-15)
 
 
+def test_escaped_flags_deep_and_non_finite_points_with_or_without_a_bad_row():
+    """Flume.penetration_and_escaped: the all-finite path (the watchdog's every 10 steps)
+    and the path with a non-finite row give each finite point its depth and flag it when
+    it is more than ESCAPE_DEPTH spacings deep; a non-finite point reads nan and is flagged."""
+    scene = scene_from_dict({"domain": {"length": 2.0}, "resolution": {"dp": 0.02}})
+    flume = build_geometry(scene)[1]
+    limit = flume.ESCAPE_DEPTH * flume.dp
+    pts = np.array([[0.5, 0.01], [0.5, -0.99 * limit], [0.5, -1.01 * limit],
+                    [2.0 + 2 * limit, 0.1]])  # the fluid, the bed twice, the end wall
+    want_depth = np.array([0.0, 0.99 * limit, 1.01 * limit, 2 * limit])
+    want_deep = np.array([False, False, True, True])
+    depth, deep = flume.penetration_and_escaped(pts)
+    np.testing.assert_allclose(depth, want_depth, rtol=1e-12, atol=1e-15)
+    assert deep.tolist() == want_deep.tolist()
+    bad = np.vstack([pts, [[np.nan, 0.1]]])
+    depth, deep = flume.penetration_and_escaped(bad)
+    np.testing.assert_allclose(depth[:-1], want_depth, rtol=1e-12, atol=1e-15)
+    assert np.isnan(depth[-1]) and deep.tolist() == [*want_deep.tolist(), True]
+
+
 def _lowest_fluid_at(sim, z):
     """Moves the lowest fluid particle to height z; returns its id."""
     p = sim.solver.particles

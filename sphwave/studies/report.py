@@ -748,7 +748,11 @@ PARTS = {p.name: p for p in (
          "Wall time of the time loop, outputs included, with Numba's cache warm (a first run "
          "after an install also compiles). This machine's speed swings 1.5x within minutes, "
          "so a speed claim is a ratio against a fixed commit run interleaved with it in one "
-         "sitting (validation_history.md, Speed)."),
+         "sitting (validation_history.md, Speed). Here h = coefh dp. DualSPHysics reads "
+         "its coefh as h = coefh sqrt(2) dp in 2D (JSpaceCtes::ComputeFinalH), so if the "
+         "anchor's case named coefh = 1.3 its h was 1.84 dp and its support held about twice "
+         "these neighbours; the anchor's XML is not in the repository, so this is not checked "
+         "(docs/notebook.md, 2026-12-22, night)."),
 )}
 
 
