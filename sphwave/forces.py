@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphwave.jit import FASTMATH, pair_term, parallel_loop, typed
-from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w
+from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_dwdr_over_r_given, kernel_w
 from sphwave.neighbors import PairList
 from sphwave.particles import FIXED, FLUID
 from sphwave.physics.diffusion import molteni_colagrossi_term
@@ -272,8 +272,25 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, rep, zone_, seen, kern
         dz = typed(h, za - z[b])
         r2 = dx * dx + dz * dz
         r = np.sqrt(r2)
+        rho_b = rho[b]
+        r2eta = r2 + eta2
+        rho_sum = rho_a + rho_b
+        # one division for the reciprocals 1 / (rho_a + rho_b) and 1 / (r^2 + eta^2), and
+        # for the cubic also its 1 / max(q, 1) = h max(r, h) / max(r^2, h^2), divided by r^2,
+        # not r, so that the division need not wait for the square root: on an AVX2 CPU a
+        # division per pair was 6-10 % of the cubic's loop (docs/notebook.md, 2026-12-22)
+        if kern.over_q is None:
+            shared = one / (rho_sum * r2eta)
+            inv_q1 = one
+        else:
+            r2_h2 = max(r2, h * h)
+            shared = one / (rho_sum * r2eta * r2_h2)
+            inv_q1 = h * max(r, h) * rho_sum * r2eta * shared
+            shared *= r2_h2
+        inv_r2eta = rho_sum * shared
+        inv_rho_sum = r2eta * shared
         see = typed(h, seen_weight(plate, seen[b], zone_a))
-        f = kernel_dwdr_over_r(kern, r) * see
+        f = kernel_dwdr_over_r_given(kern, r, inv_q1) * see
         gx = f * dx
         gz = f * dz
         if fluid_partners:
@@ -281,13 +298,7 @@ def _fluid_sums(a, near, x, z, u, w, rho, p_rho2, m, vol, rep, zone_, seen, kern
         du = ua - u[b]
         dw = wa - w[b]
         mb = m[b]
-        rho_b = rho[b]
         r_dot_gw = dx * gx + dz * gz
-        r2eta = r2 + eta2
-        rho_sum = rho_a + rho_b
-        shared = one / (rho_sum * r2eta)  # one division for the two reciprocals
-        inv_r2eta = rho_sum * shared
-        inv_rho_sum = r2eta * shared
         v_dot_r = du * dx + dw * dz
         vmax = _larger_rate(track, vmax, h * v_dot_r * inv_r2eta, r2 < supp2 and see == one)
         pf = -mb * (pa + p_rho2[b])

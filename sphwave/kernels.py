@@ -28,6 +28,10 @@ class Kernel(NamedTuple):
     kind: int
     h: float
     alpha: float  # alpha_D, normalisation in 2D
+    # True where dW/dr / r divides by q (the cubic's outer piece), None where it does not
+    # (Wendland): a type rather than a value, so that the pair loop compiles the folding of
+    # that division into its own (forces._fluid_sums) only for the kernel that has one
+    over_q: bool | None = None
 
 
 def make_kernel(name: str, h: float) -> Kernel:
@@ -35,7 +39,7 @@ def make_kernel(name: str, h: float) -> Kernel:
     if name not in KERNEL_IDS:
         raise ValueError(f"kernel: unknown kernel {name!r}; allowed: {sorted(KERNEL_IDS)}")
     if name == "cubic":
-        return Kernel(CUBIC, h, 10.0 / (7.0 * math.pi * h * h))
+        return Kernel(CUBIC, h, 10.0 / (7.0 * math.pi * h * h), True)
     return Kernel(WENDLAND, h, 7.0 / (4.0 * math.pi * h * h))
 
 
@@ -61,13 +65,22 @@ def kernel_w(kern: Kernel, r: float) -> float:
 def kernel_dwdr_over_r(kern: Kernel, r: float) -> float:
     """(dW/dr) / r, so that grad_a W_ab = (r_a - r_b) * this. Finite as r -> 0; 0 for
     r >= 2h. In the precision of `kern` and r (jit.typed)."""
+    inv_q1 = typed(r, 1.0) if kern.over_q is None else kern.h / max(r, kern.h)
+    return kernel_dwdr_over_r_given(kern, r, inv_q1)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def kernel_dwdr_over_r_given(kern: Kernel, r: float, inv_q1: float) -> float:
+    """kernel_dwdr_over_r with 1 / max(q, 1) = h / max(r, h) given by the caller (unused by
+    Wendland's kernel): the cubic's outer piece divides by q, and the pair loop folds that
+    division into the one it makes anyway (forces._fluid_sums; Kernel.over_q)."""
     q = r / kern.h
     h2 = kern.h * kern.h
     if kern.kind == CUBIC:
         t = max(typed(q, 2.0) - q, typed(q, 0.0))
         inner = typed(q, -3.0) + typed(q, 2.25) * q  # d/dq f = -3q + 9/4 q^2, over q h^2
         # (max: q < 1 takes `inner`; no 1/0 to select)
-        outer = typed(q, -0.75) * t * t / max(q, typed(q, 1.0))
+        outer = typed(q, -0.75) * t * t * inv_q1
         return kern.alpha * (inner if q < typed(q, 1.0) else outer) / h2
     t = max(typed(q, 1.0) - typed(q, 0.5) * q, typed(q, 0.0))  # d/dq f = -5 q (1 - q/2)^3
     return -kern.alpha * typed(q, 5.0) * t * t * t / h2
