@@ -71,16 +71,19 @@ def kernel_dwdr_over_r(kern: Kernel, r: float) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def kernel_dwdr_over_r_given(kern: Kernel, r: float, inv_q1: float) -> float:
-    """kernel_dwdr_over_r with 1 / max(q, 1) = h / max(r, h) given by the caller (unused by
-    Wendland's kernel): the cubic's outer piece divides by q, and the pair loop folds that
-    division into the one it makes anyway (forces._fluid_sums; Kernel.over_q)."""
+    """kernel_dwdr_over_r with 1 / max(q, 1) = h / max(r, h) given by the caller, where
+    `kern.over_q` is set (the cubic from make_kernel; otherwise inv_q1 is not used): the
+    cubic's outer piece divides by q, and the pair loop folds that division into the one
+    it makes anyway (forces._fluid_sums)."""
     q = r / kern.h
     h2 = kern.h * kern.h
     if kern.kind == CUBIC:
         t = max(typed(q, 2.0) - q, typed(q, 0.0))
         inner = typed(q, -3.0) + typed(q, 2.25) * q  # d/dq f = -3q + 9/4 q^2, over q h^2
         # (max: q < 1 takes `inner`; no 1/0 to select)
-        outer = typed(q, -0.75) * t * t * inv_q1
+        # with over_q None (a Kernel not made by make_kernel) it divides here, as it must
+        div = inv_q1 if kern.over_q is not None else typed(q, 1.0) / max(q, typed(q, 1.0))
+        outer = typed(q, -0.75) * t * t * div
         return kern.alpha * (inner if q < typed(q, 1.0) else outer) / h2
     t = max(typed(q, 1.0) - typed(q, 0.5) * q, typed(q, 0.0))  # d/dq f = -5 q (1 - q/2)^3
     return -kern.alpha * typed(q, 5.0) * t * t * t / h2

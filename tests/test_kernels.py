@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from sphwave.kernels import kernel_dwdr_over_r, kernel_w, make_kernel
+from sphwave.kernels import Kernel, kernel_dwdr_over_r, kernel_w, make_kernel
 
 
 @pytest.mark.parametrize("name", ["cubic", "wendland"])
@@ -42,3 +42,16 @@ def test_lattice_sums(name):
     gx = (-x.ravel()) * f  # grad_a W_ab = (r_a - r_b) f, r_a = 0
     slope = (dp * dp * (3 * x.ravel()) * gx).sum()
     assert slope == pytest.approx(3.0, rel=4e-2)
+
+
+def test_a_cubic_kernel_without_its_over_q_flag_still_divides_by_q():
+    """The pair loop's fold of the cubic's 1 / q is chosen by Kernel.over_q (kernels.py); a
+    cubic Kernel built by hand, without it, must give the same derivative (it divides in
+    place), so the flag is a speed choice and never a wrong gradient."""
+    k = make_kernel("cubic", 0.013)
+    bare = Kernel(k.kind, k.h, k.alpha)
+    assert k.over_q is True and bare.over_q is None
+    for r in np.linspace(0.0, 2.2 * k.h, 23):
+        assert kernel_dwdr_over_r(bare, r) == pytest.approx(kernel_dwdr_over_r(k, r),
+                                                            rel=1e-14, abs=0.0)
+    assert kernel_dwdr_over_r(bare, 1.5 * k.h) != 0.0  # the outer piece is exercised
