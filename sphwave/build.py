@@ -140,7 +140,7 @@ def repulsion_of(scene: Scene, flume: Flume) -> LennardJonesRepulsion | None:
     strength = 5.0 * scene.fluid.gravity * scene.domain.depth
     foot_x = -math.inf
     if flume.piston.motion is not None and scene.physics.piston_repulsion.endswith("+foot"):
-        foot_x = flume.piston.foot_end(2.0 * scene.resolution.coefh * scene.resolution.dp)
+        foot_x = flume.piston.foot_end(scene.resolution.coefh * scene.resolution.dp)
     return LennardJonesRepulsion(scene.resolution.dp, strength, kind_mask(*kinds), foot_x)
 
 

@@ -215,7 +215,7 @@ def build_flume(length: float, height: float, depth: float, dp: float, coefh: fl
     particles.ghost[walls] = GHOST_RESET
     piston = flume.piston
     particles.ghost[piston.own_particles(particles)] = NO_GHOST
-    particles.ghost[piston.foot(particles, 2.0 * coefh * dp)] = GHOST_RAISE
+    particles.ghost[piston.foot(particles, coefh * dp)] = GHOST_RAISE
     return particles, flume
 
 

@@ -150,16 +150,16 @@ class Piston(Wall):
             return np.zeros(particles.n, dtype=bool)
         return particles.kind == MOVING
 
-    def foot(self, particles: Particles, reach: float) -> np.ndarray:
-        """The bed particles within `reach` of its stroke (none without motion)."""
+    def foot(self, particles: Particles, h: float) -> np.ndarray:
+        """The bed particles of its foot (foot_end; none without motion)."""
         if self.motion is None:
             return np.zeros(particles.n, dtype=bool)
-        return (particles.kind == FIXED) & (particles.pos[:, 0] < self.foot_end(reach))
+        return (particles.kind == FIXED) & (particles.pos[:, 0] < self.foot_end(h))
 
-    def foot_end(self, reach: float) -> float:
-        """x where its foot ends: `reach` beyond its stroke (the foot also holds all the bed
-        behind x = 0)."""
-        return self.stroke + reach
+    def foot_end(self, h: float) -> float:
+        """x where its foot ends: one kernel support, 2h, beyond its stroke (the foot also
+        holds all the bed behind x = 0)."""
+        return self.stroke + 2.0 * h
 
     def takes(self, pos: np.ndarray) -> np.ndarray:
         return pos[:, 0] < 0.0
