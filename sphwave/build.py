@@ -141,7 +141,8 @@ def repulsion_of(scene: Scene, flume: Flume) -> LennardJonesRepulsion | None:
     foot_x = -math.inf
     if flume.piston.motion is not None and scene.physics.piston_repulsion.endswith("+foot"):
         foot_x = flume.piston.foot_end(scene.resolution.coefh * scene.resolution.dp)
-    return LennardJonesRepulsion(scene.resolution.dp, strength, kind_mask(*kinds), foot_x)
+    r0 = scene.physics.repulsion_range * scene.resolution.dp
+    return LennardJonesRepulsion(r0, strength, kind_mask(*kinds), foot_x)
 
 
 DEVICES = ("cpu", "cuda")

@@ -253,6 +253,11 @@ class Physics:
                                     "face; docs/method.md, Wall repulsion); +foot: also from "
                                     "the bed within a kernel support of its stroke, where a "
                                     "fine spacing lets the paddle squeeze fluid into the bed")
+    repulsion_range: float = _float(1.0, "> 0", "<= 1", doc="the range r0 of that force "
+                                    "(every kind that has it) in particle spacings: 1 acts "
+                                    "on any fluid closer than the lattice's spacing; less "
+                                    "only on fluid pressed closer than that to a solid "
+                                    "(docs/method.md, Wall repulsion)", unit="dp")
     boundary: str = _choice("mdbc", "dbc", "mdbc", doc="wall density: by continuity only "
                             "(dbc, Crespo et al. 2007, the seed) or also reset from a "
                             "mirrored ghost node (mdbc, English et al. 2021; needs a "

@@ -63,11 +63,13 @@ def test_fourtakas_leaves_hydrostatic_water_alone():
     assert fourtakas.max() < 0.02 * molteni.max()
 
 
-def _lj_solver(wall_repulsion, drop=0.0):
+def _lj_solver(wall_repulsion, drop=0.0, reach=1.0):
     """A 0.4 m tank at dp = 0.02, and the index of the bottom-row fluid particle at x = 0.21 m,
-    moved `drop` down towards the bed's first row (dp below it on the lattice)."""
+    moved `drop` down towards the bed's first row (dp below it on the lattice); the force's
+    range is `reach` spacings (physics.repulsion_range)."""
     s = build_solver(scene_from_dict({"domain": {"length": 0.4}, "resolution": {"dp": 0.02},
-                                      "physics": {"wall_repulsion": wall_repulsion}}))
+                                      "physics": {"wall_repulsion": wall_repulsion,
+                                                  "repulsion_range": reach}}))
     p = s.particles
 
     def at(z):
@@ -111,6 +113,20 @@ def test_wall_repulsion_acts_only_closer_than_dp():
     push = on.acc[b, 1] - off.acc[a, 1]
     # one pair (the bed's diagonal neighbours are 1.1 dp away): equal up to rounding
     assert push == pytest.approx(9.81 * (2.0**12 - 2.0**4) / 0.01, rel=1e-9)
+
+
+def test_a_shorter_range_acts_only_closer_than_it():
+    """With physics.repulsion_range = 0.75 (r0 = 0.015 m) a particle 0.8 dp above the bed's
+    first row (0.016 m, moved 0.004 m down) feels nothing, and one at 0.5 dp is pushed up by
+    D [(r0/r)^12 - (r0/r)^4] / r = 9.81 (1.5^12 - 1.5^4) / 0.01 = 1.22e5 m/s^2, the pair
+    under it alone (its diagonal bed neighbours are 1.1 dp away)."""
+    for drop, expected in ((0.004, 0.0), (0.01, 9.81 * (1.5**12 - 1.5**4) / 0.01)):
+        off, a = _lj_solver("none", drop)
+        on, b = _lj_solver("lennard_jones", drop, reach=0.75)
+        # the sums of ~50 terms of up to ~10 m/s^2 differ by round-off when the force is
+        # compiled in (the test above); a force acting at 0.8 dp would give at least
+        # D [(0.75 / 0.8)^12 - (0.75 / 0.8)^4] / 0.016 = -191 m/s^2
+        assert on.acc[b, 1] - off.acc[a, 1] == pytest.approx(expected, rel=1e-9, abs=1e-9)
 
 
 def _pushed_up(piston_repulsion: str, x: float) -> float:

@@ -10,8 +10,10 @@ Two places where that is too weak or too slow (measured, docs/method.md):
     pushes the first fluid rows to within 0.4 dp of the piston, and the walls, clamped at
     rho0 while the fluid at the stopped piston is in tension, have lost their hydrostatic
     density when it presses on them again (`physics.wall_repulsion`: bed, end wall, piston).
-Within r0 = dp of a particle of those kinds (closer than the lattice spacing, so still water
-on its lattice never feels it) the fluid gets
+Within r0 of a particle of those kinds, r0 = `physics.repulsion_range` spacings (default 1:
+closer than the lattice spacing, so still water on its lattice never feels it; 0.75 for the
+draining film of cases/solitary_wall.toml, which a full-range force holds off the wall) the
+fluid gets
 
     dv_a/dt += D [(r0/r)^12 - (r0/r)^4] x_ab / r^2,    D = 5 g d  (d the still-water depth),
 

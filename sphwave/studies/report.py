@@ -726,13 +726,17 @@ PARTS = {p.name: p for p in (
          "with the still twin's drift, are the tests' (tests/test_hard_cases.py) and "
          "validation_history.md's."),
     Part("runup", "Run-up at a vertical wall: solitary waves H/h = 0.12 and 0.2 "
-         "(cases/solitary_wall.toml, 6 m flume)", "about 90 minutes", _runup, _runup_table,
+         "(cases/solitary_wall.toml, 6 m flume)", "about 35 minutes (Zen 5)", _runup,
+         _runup_table,
          "R is the highest water touching the end wall over the still level (sphwave/runup.py: "
          "the top of the highest touching particle's cell), against Su & Mirie's (1980) "
          "R/h = 2e + e^2/2 + 3e^3/4 at e = H/h and at the measured incident crest (the mean "
          "of the gauges at 2 and 3 m, kernel sum); the gauge is the kernel-sum surface 1 mm "
          "from the wall. The walls near the surface are the fluid's mirror images "
-         "(physics.wall_surface = \"mirror\", docs/method.md, Mirror walls).", _runup_figures),
+         "(physics.wall_surface = \"mirror\", docs/method.md, Mirror walls), and Monaghan's "
+         "force from the bed and the end wall acts only on fluid closer than 0.75 dp to a "
+         "wall particle (physics.wall_repulsion = \"lennard_jones\", "
+         "physics.repulsion_range = 0.75; docs/method.md, Wall repulsion).", _runup_figures),
     Part("beach", "Run-up on the 1:19.85 beach (cases/solitary_beach.toml)",
          "about 4 hours", _beach, _beach_table,
          "R is the highest water touching the slope (sphwave/runup.py) over the still level; "
