@@ -23,7 +23,7 @@ def test_each_rung_s_members_differ_only_in_c0():
             p = s.scene.physics
             assert (p.boundary, p.wall_surface, p.density_filter, p.alpha) == \
                 ("mdbc", "mirror", "mls", 0.02)
-            assert p.wall_repulsion is not None
+            assert p.wall_repulsion == "lennard_jones"
 
 
 def _rows(peaks_by_rung: dict[int, list[float]]) -> list[dict]:
